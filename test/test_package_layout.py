@@ -1,0 +1,227 @@
+"""Packaging checks: package.xml, setup.cfg/setup.py, and a real colcon build's install tree.
+
+The colcon build runs in a temporary workspace (``src/mass_control`` -> repo root), so these
+tests do not depend on ``make build`` having run and leave nothing behind in the repo.
+"""
+
+import os
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+PKG = 'mass_control'
+
+EXEC_DEPENDS = [
+    'rclpy',
+    'nav_msgs',
+    'geometry_msgs',
+    'trajectory_msgs',
+    'diagnostic_msgs',
+    'rosgraph_msgs',
+    'lifecycle_msgs',
+    'std_srvs',
+    'builtin_interfaces',
+    'python3-numpy',
+    'python3-yaml',
+    'python3-matplotlib',
+]
+
+# Not resolved: in a venv, sys.executable's folder is the venv's bin/ (the python there is a
+# symlink to the base interpreter, whose folder has no colcon).
+VENV_BIN = Path(sys.executable).parent
+COLCON = VENV_BIN / 'colcon'
+
+
+def _child_env():
+    """Environment for child processes: venv first on PATH, no inherited bootstrap flag."""
+    env = dict(os.environ)
+    # Inherited without its LD_LIBRARY_PATH, this flag breaks the ROS wheels' imports.
+    env.pop('_ROS_WHEELS_BOOTSTRAP_COMPLETE', None)
+    env['PATH'] = os.pathsep.join([str(VENV_BIN), env.get('PATH', '')])
+    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    return env
+
+
+def _output(proc):
+    return (
+        f'exit code {proc.returncode}\n--- stdout ---\n{proc.stdout}\n--- stderr ---\n{proc.stderr}'
+    )
+
+
+def _config_files():
+    config = REPO / 'config'
+    if not config.is_dir():
+        return []
+    return sorted(
+        p.relative_to(config)
+        for p in config.rglob('*')
+        if p.is_file() and '__pycache__' not in p.parts and not p.name.endswith(('.pyc', '~'))
+    )
+
+
+# --- (a) package.xml -------------------------------------------------------------------------
+
+
+@pytest.fixture(scope='module')
+def package_xml():
+    return ET.parse(REPO / 'package.xml').getroot()
+
+
+def test_package_xml_format_and_name(package_xml):
+    assert package_xml.tag == 'package'
+    assert package_xml.get('format') == '3'
+    assert package_xml.findtext('name') == PKG
+    assert package_xml.findtext('version') == '0.1.0'
+    assert package_xml.findtext('license') == 'Apache-2.0'
+    assert (package_xml.findtext('description') or '').strip()
+    maintainer = package_xml.find('maintainer')
+    assert maintainer is not None
+    assert maintainer.get('email')
+
+
+def test_package_xml_build_type(package_xml):
+    assert package_xml.findtext('export/build_type') == 'ament_python'
+
+
+@pytest.mark.parametrize('dep', EXEC_DEPENDS)
+def test_package_xml_exec_depend(package_xml, dep):
+    deps = [e.text.strip() for e in package_xml.findall('exec_depend') if e.text]
+    assert dep in deps, f'exec_depend {dep!r} missing from package.xml (has {deps})'
+
+
+def test_package_xml_test_depend(package_xml):
+    deps = [e.text.strip() for e in package_xml.findall('test_depend') if e.text]
+    assert 'python3-pytest' in deps
+
+
+# --- (b), (c) setup.cfg / setup.py -----------------------------------------------------------
+
+
+def _cfg_keys(section):
+    import configparser
+
+    cfg = configparser.RawConfigParser()
+    cfg.optionxform = str  # keep the keys exactly as written (dash vs underscore)
+    cfg.read(REPO / 'setup.cfg', encoding='utf-8')
+    assert cfg.has_section(section), f'setup.cfg has no [{section}] section'
+    return dict(cfg.items(section))
+
+
+def test_setup_cfg_script_dir():
+    keys = _cfg_keys('develop')
+    assert 'script-dir' not in keys, 'use script_dir (dashed keys warn on new setuptools)'
+    assert keys.get('script_dir', '').strip() == f'$base/lib/{PKG}'
+
+
+def test_setup_cfg_install_scripts():
+    keys = _cfg_keys('install')
+    assert 'install-scripts' not in keys, 'use install_scripts (dashed keys warn)'
+    assert keys.get('install_scripts', '').strip() == f'$base/lib/{PKG}'
+
+
+def test_setup_py_has_no_tests_require():
+    # setuptools >= 72 drops tests_require silently; colcon then runs 0 tests and passes.
+    text = (REPO / 'setup.py').read_text(encoding='utf-8')
+    assert 'tests_require' not in text
+    assert 'extras_require' in text
+
+
+# --- (d), (e) a real colcon build ------------------------------------------------------------
+
+
+@pytest.fixture(scope='module')
+def colcon_install(tmp_path_factory):
+    """Build the package with colcon in a temporary workspace; return the install base."""
+    if not COLCON.exists():
+        pytest.skip(f'colcon not installed beside the running python ({COLCON}); run make setup')
+    root = tmp_path_factory.mktemp('colcon_ws')
+    ws = root / 'ws'
+    (ws / 'src').mkdir(parents=True)
+    (ws / 'src' / PKG).symlink_to(REPO, target_is_directory=True)
+    install = root / 'install'
+    cmd = [
+        str(COLCON),
+        '--log-base',
+        str(root / 'log'),
+        'build',
+        '--base-paths',
+        'src',
+        '--build-base',
+        str(root / 'build'),
+        '--install-base',
+        str(install),
+        '--event-handlers',
+        'console_cohesion+',
+    ]
+    proc = subprocess.run(
+        cmd,
+        cwd=ws,
+        env=_child_env(),
+        capture_output=True,
+        text=True,
+        timeout=240,
+        stdin=subprocess.DEVNULL,
+        check=False,
+    )
+    assert proc.returncode == 0, f'colcon build failed: {cmd}\n{_output(proc)}'
+    return install
+
+
+def test_install_has_simulate_executable(colcon_install):
+    exe = colcon_install / PKG / 'lib' / PKG / 'simulate'
+    assert exe.is_file(), f'{exe} missing'
+    assert os.access(exe, os.X_OK), f'{exe} is not executable'
+
+
+def test_install_has_ament_index_marker(colcon_install):
+    marker = colcon_install / PKG / 'share' / 'ament_index' / 'resource_index' / 'packages' / PKG
+    assert marker.is_file(), f'{marker} missing: ros2 run would not find the package'
+
+
+def test_install_has_package_xml(colcon_install):
+    installed = colcon_install / PKG / 'share' / PKG / 'package.xml'
+    assert installed.is_file()
+    assert installed.read_bytes() == (REPO / 'package.xml').read_bytes()
+
+
+def test_install_has_every_config_file(colcon_install):
+    share_config = colcon_install / PKG / 'share' / PKG / 'config'
+    missing = [str(rel) for rel in _config_files() if not (share_config / rel).is_file()]
+    assert not missing, f'config files not installed under {share_config}: {missing}'
+
+
+def _ros_run_env(install):
+    """What sourcing install/setup.bash gives (its hooks): the package on PYTHONPATH and
+    AMENT_PREFIX_PATH. The venv is on AMENT_PREFIX_PATH too, for the message packages."""
+    prefix = install / PKG
+    env = _child_env()
+    site = sorted(prefix.glob('lib/python3*/site-packages'))
+    assert site, f'no lib/python3*/site-packages under {prefix}'
+    env['PYTHONPATH'] = os.pathsep.join(p for p in [str(site[0]), env.get('PYTHONPATH', '')] if p)
+    env['AMENT_PREFIX_PATH'] = os.pathsep.join(
+        p for p in [str(prefix), sys.prefix, env.get('AMENT_PREFIX_PATH', '')] if p
+    )
+    return env
+
+
+@pytest.mark.needs_simulate
+def test_installed_simulate_help_runs(colcon_install, tmp_path):
+    """Depends on mass_control/simulate.py (entry point mass_control.simulate:main)."""
+    exe = colcon_install / PKG / 'lib' / PKG / 'simulate'
+    # Exec the file directly, as `ros2 run mass_control simulate --help` does.
+    proc = subprocess.run(
+        [str(exe), '--help'],
+        cwd=tmp_path,
+        env=_ros_run_env(colcon_install),
+        capture_output=True,
+        text=True,
+        timeout=60,
+        stdin=subprocess.DEVNULL,
+        check=False,
+    )
+    assert proc.returncode == 0, f'{exe} --help failed\n{_output(proc)}'
+    assert 'usage' in (proc.stdout + proc.stderr).lower(), _output(proc)
