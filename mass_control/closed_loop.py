@@ -1,0 +1,101 @@
+"""The offline closed loop: plant (RK4, ZOH) and a law stepped at t_k = k dt, no ROS.
+
+Sample k: measure (eta_k, eta_dot_k) at t_k, sample the reference at t_k, compute U_k, then
+hold U_k while the plant integrates to t_{k+1}. Times are integer nanoseconds, exactly as
+ROS stamps carry them, so a lockstep ROS run sees the same dt to the last bit.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from mass_control.divergence import DivergenceLimits
+from mass_control.laws import ControlLaw
+from mass_control.laws.base import NANOSECONDS
+from mass_control.laws.tde import TimeDelayEstimationLaw
+from mass_control.reference import Trajectory
+from mass_control.series import RunSeries
+from mass_sim.integrator import State
+from mass_sim.plant import Plant
+
+
+def stamp_to_seconds(stamp_ns: int) -> float:
+    """Seconds of an integer-nanosecond stamp, the one conversion every component uses."""
+    return stamp_ns / NANOSECONDS
+
+
+@dataclass
+class ClosedLoopRun:
+    """Outcome of one run: its samples, whether it stayed bounded, and what it cost."""
+
+    law: str
+    dt_s: float
+    duration_s: float
+    series: RunSeries
+    wall_s: float
+    diverged_at_s: float | None = None
+    divergence_reason: str | None = None
+
+    @property
+    def bounded(self) -> bool:
+        """True when no sample left the divergence limits."""
+        return self.diverged_at_s is None
+
+    @property
+    def steps(self) -> int:
+        """Number of control samples taken."""
+        return len(self.series)
+
+
+def run_closed_loop(plant: Plant, law: ControlLaw, trajectory: Trajectory,
+                    initial_state: State, duration_s: float, dt_s: float,
+                    limits: DivergenceLimits | None = None) -> ClosedLoopRun:
+    """Run n = round(duration / dt) samples k = 0..n-1; stop at the first divergent sample."""
+    limits = limits or DivergenceLimits()
+    dt_ns = round(dt_s * NANOSECONDS)
+    steps = round(duration_s / dt_s)
+    with_tde = isinstance(law, TimeDelayEstimationLaw)
+    rows: list[tuple] = []
+    state = tuple(initial_state)
+    diverged_at_s = reason = None
+    law.reset()
+    started = time.perf_counter()
+    for k in range(steps):
+        stamp_ns = k * dt_ns
+        t_s = stamp_to_seconds(stamp_ns)
+        eta, eta_dot = state[:3], state[3:]
+        reference = trajectory.sample(t_s)
+        u = law.step(stamp_ns, eta, eta_dot, reference)
+        k1, k2 = law.gains
+        row = (t_s, eta, eta_dot, reference[0], reference[1], u, law.sliding_surface, k1, k2,
+               plant.disturbance.force_earth(t_s, eta[2], eta_dot))
+        if with_tde:
+            eta_ddot = plant.acceleration(t_s, state, u)
+            row += (law.tde_estimate, law.perturbation(eta, eta_dot, eta_ddot, u))
+        rows.append(row)
+        error = tuple(a - b for a, b in zip(eta, reference[0], strict=True))
+        reason = limits.violation(error, eta_dot, u)
+        if reason is not None:
+            diverged_at_s = t_s
+            break
+        state = plant.step(t_s, state, u, dt_s)
+    wall_s = time.perf_counter() - started
+    return ClosedLoopRun(law=law.name, dt_s=dt_s, duration_s=duration_s,
+                         series=_series_from_rows(rows, with_tde), wall_s=wall_s,
+                         diverged_at_s=diverged_at_s, divergence_reason=reason)
+
+
+_VECTOR_FIELDS = ("eta", "eta_dot", "eta_d", "eta_d_dot", "u_earth", "sliding_surface", "k1",
+                  "k2", "disturbance_earth")
+_TDE_FIELDS = ("tde_estimate", "perturbation_true")
+
+
+def _series_from_rows(rows: list[tuple], with_tde: bool) -> RunSeries:
+    names = _VECTOR_FIELDS + (_TDE_FIELDS if with_tde else ())
+    columns = list(zip(*rows, strict=True)) if rows else [()] * (1 + len(names))
+    arrays = {name: np.asarray(column, dtype=float).reshape(-1, 3)
+              for name, column in zip(names, columns[1:], strict=True)}
+    return RunSeries(t_s=np.asarray(columns[0], dtype=float), **arrays)

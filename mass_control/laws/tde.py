@@ -1,0 +1,99 @@
+"""Super-twisting with time-delay estimation: ST-TDE and AST-TDE (Eq. 12-15).
+
+P~_k = U_{k-1} - N_{k-1} - Mbar eta_ddot_hat_k                      (Eq. 12)
+eta_ddot_hat_k = second divided difference of eta_k, eta_{k-1}, eta_{k-2} (Eq. 13; with equal
+                 intervals L it is (eta_k - 2 eta_{k-1} + eta_{k-2}) / L^2)
+U_k = Mbar v_k + N_k + P~_k                                          (Eq. 14)
+    = U_{k-1} + Mbar (v_k - eta_ddot_hat_k) + N_k - N_{k-1}          (Eq. 15)
+
+U_{k-1} is the command that was really applied (:meth:`TimeDelayEstimationLaw.step` stores
+its own output; a caller that limits the command reports the applied one with
+:meth:`TimeDelayEstimationLaw.set_applied_command`).
+"""
+
+from __future__ import annotations
+
+from mass_control.laws.base import ControlLaw
+from mass_control.laws.gains import AdaptiveGains, FixedGains
+from mass_control.laws.parameters import AstTdeParameters, StTdeParameters
+from mass_control.laws.super_twisting import ZERO3
+from mass_sim.kinematics import Vec3
+from mass_sim.model import ShipModel
+
+
+class TimeDelayEstimationLaw(ControlLaw):
+    """The TDE law around a super-twisting bracket; the gain schedule tells ST from AST."""
+
+    def __init__(self, params: StTdeParameters | AstTdeParameters, model: ShipModel,
+                 gains: FixedGains | AdaptiveGains) -> None:
+        super().__init__(params, model, gains)
+        self.mbar = params.Mbar
+        self._reset_history()
+
+    def _reset_history(self) -> None:
+        self._eta_1: Vec3 = ZERO3  # eta_{k-1}
+        self._eta_2: Vec3 = ZERO3  # eta_{k-2}
+        self._h_1 = self.params.L  # t_{k-1} - t_{k-2} [s]
+        self._u_1: Vec3 = ZERO3  # U_{k-1}, applied
+        self._n_1: Vec3 = ZERO3  # N_{k-1}
+        self._estimate: Vec3 = ZERO3
+
+    def _start_history(self, eta: Vec3, eta_dot: Vec3) -> None:
+        """Constant-velocity history at spacing L, in steady state (U_{-1} = N_{-1}, P~_0 = 0)."""
+        big_l = self.params.L
+        self._eta_1 = tuple(p - big_l * q for p, q in zip(eta, eta_dot))
+        self._eta_2 = tuple(p - 2.0 * big_l * q for p, q in zip(eta, eta_dot))
+        self._h_1 = big_l
+        self._n_1 = self.model.nominal_forces(self._eta_1[2], eta_dot)
+        self._u_1 = self._n_1
+
+    @property
+    def tde_estimate(self) -> Vec3:
+        """P~ of the last sample [N, N, N m]."""
+        return self._estimate
+
+    def set_applied_command(self, u_applied: Vec3) -> None:
+        """Replace the stored U_{k-1} by what was really applied (e.g. after saturation)."""
+        self._u_1 = u_applied
+
+    def perturbation(self, eta: Vec3, eta_dot: Vec3, eta_ddot: Vec3, u_applied: Vec3) -> Vec3:
+        """The true P of Eq. 4, U - Mbar eta_ddot - N, from the real acceleration ``eta_ddot``.
+
+        This is what P~ estimates (one sample late); a simulator that knows eta_ddot uses it to
+        check the estimate.
+        """
+        n = self.model.nominal_forces(eta[2], eta_dot)
+        return tuple(u - m * a - ni for u, m, a, ni in zip(u_applied, self.mbar, eta_ddot, n))
+
+    def _command(self, dt_s: float, eta: Vec3, eta_dot: Vec3, v: Vec3) -> Vec3:
+        h_0, h_1 = dt_s, self._h_1
+        acc_hat = tuple(
+            2.0 * ((e0 - e1) / h_0 - (e1 - e2) / h_1) / (h_0 + h_1)
+            for e0, e1, e2 in zip(eta, self._eta_1, self._eta_2)
+        )
+        n = self.model.nominal_forces(eta[2], eta_dot)
+        estimate = tuple(u1 - n1 - m * a
+                         for u1, n1, m, a in zip(self._u_1, self._n_1, self.mbar, acc_hat))
+        u = tuple(m * vi + ni + p for m, vi, ni, p in zip(self.mbar, v, n, estimate))
+        self._estimate = estimate
+        self._eta_2, self._eta_1, self._h_1 = self._eta_1, eta, h_0
+        self._u_1, self._n_1 = u, n
+        return u
+
+
+class SuperTwistingTde(TimeDelayEstimationLaw):
+    """ST-TDE: fixed k1, k2."""
+
+    name = "st_tde"
+
+    def __init__(self, params: StTdeParameters, model: ShipModel) -> None:
+        super().__init__(params, model, FixedGains(params.k1, params.k2))
+
+
+class AdaptiveSuperTwistingTde(TimeDelayEstimationLaw):
+    """AST-TDE: k1 adapted by the rule in ``params.adaptation``, k2 = 2 eps k1."""
+
+    name = "ast_tde"
+
+    def __init__(self, params: AstTdeParameters, model: ShipModel) -> None:
+        super().__init__(params, model, AdaptiveGains(params))

@@ -1,0 +1,97 @@
+"""A whole scenario: plant, reference, law parameter overrides and run settings.
+
+A scenario file ``config/scenarios/<name>.yaml`` has three sections: ``plant`` (read by
+:mod:`mass_sim.scenario`), ``control`` (the reference and per-law overrides) and ``run``
+(duration, divergence limits). Law gains come from ``config/laws/<law>.yaml``, a ROS 2
+parameter file (``/**: ros__parameters: ...``) that the controller node loads too.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from mass_control.divergence import DivergenceLimits
+from mass_control.laws import LAW_NAMES, ControlLaw, make_law
+from mass_control.reference import CircleTrajectory, trajectory_from_mapping
+from mass_sim.config_files import available, config_file, load_yaml_mapping
+from mass_sim.scenario import PlantScenario, plant_scenario_from_mapping
+from mass_sim.validation import (
+    ConfigurationError,
+    finite_float,
+    one_of,
+    require_keys,
+    sub_mapping,
+)
+
+
+def ros_parameters(path: Path) -> dict[str, Any]:
+    """The ``ros__parameters`` of the first node entry in a ROS 2 parameter file."""
+    document = load_yaml_mapping(path)
+    for node, entry in document.items():
+        if isinstance(entry, Mapping) and isinstance(entry.get("ros__parameters"), Mapping):
+            return dict(entry["ros__parameters"])
+        raise ConfigurationError(f"{path}: entry {node!r} has no 'ros__parameters' mapping")
+    raise ConfigurationError(f"{path}: no node entry with 'ros__parameters'")
+
+
+def law_parameters(law: str, overrides: Mapping[str, Any] | None = None,
+                   source: str | None = None) -> dict[str, Any]:
+    """Parameters of ``law`` from ``config/laws/<law>.yaml`` (or ``source``), overridden."""
+    one_of(law, "law", LAW_NAMES)
+    parameters = ros_parameters(config_file("laws", source or law))
+    parameters.update(overrides or {})
+    return parameters
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A named, validated scenario."""
+
+    name: str
+    description: str
+    plant: PlantScenario
+    trajectory: CircleTrajectory
+    law_overrides: Mapping[str, Mapping[str, Any]]
+    duration_s: float
+    limits: DivergenceLimits
+
+    def make_law(self, law: str) -> ControlLaw:
+        """The law with its YAML gains and this scenario's overrides, on the nominal model."""
+        overrides = self.law_overrides.get(law, {})
+        return make_law(law, law_parameters(law, overrides), self.plant.nominal_model())
+
+
+def load_scenario(name: str) -> Scenario:
+    """Load ``config/scenarios/<name>.yaml`` (or a path to such a file) and validate it."""
+    path = config_file("scenarios", name)
+    document = load_yaml_mapping(path)
+    where = path.stem
+    require_keys(document, ("description", "plant", "control", "run"), where)
+    control = sub_mapping(document, "control", where)
+    require_keys(control, ("reference", "law_overrides"), f"{where}.control")
+    overrides = sub_mapping(control, "law_overrides", f"{where}.control")
+    require_keys(overrides, LAW_NAMES, f"{where}.control.law_overrides")
+    for law in overrides:
+        sub_mapping(overrides, law, f"{where}.control.law_overrides")
+    run = sub_mapping(document, "run", where)
+    require_keys(run, ("duration_s", "divergence"), f"{where}.run")
+    return Scenario(
+        name=where,
+        description=str(document.get("description", "")),
+        plant=plant_scenario_from_mapping(sub_mapping(document, "plant", where),
+                                          f"{where}.plant"),
+        trajectory=trajectory_from_mapping(sub_mapping(control, "reference", f"{where}.control"),
+                                           f"{where}.control.reference"),
+        law_overrides=overrides,
+        duration_s=finite_float(run.get("duration_s", 100.0), f"{where}.run.duration_s",
+                                strictly_positive=True),
+        limits=DivergenceLimits.from_mapping(sub_mapping(run, "divergence", f"{where}.run")),
+    )
+
+
+def scenario_names() -> list[str]:
+    """The scenario presets shipped in ``config/scenarios``."""
+    return available("scenarios")

@@ -1,0 +1,87 @@
+"""External disturbances U_d acting on the ship, as earth-frame generalized forces.
+
+Any model implements :class:`Disturbance`: ``force_earth(t_s, psi, eta_dot)`` returns
+U_d = (F_x [N], F_y [N], tau_psi [N m]) in the earth frame at time ``t_s`` [s]. The plant
+evaluates it at every RK4 stage. Seeded current, wind gusts and wave models plug in here.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any, Protocol
+
+from mass_sim.kinematics import Vec3
+from mass_sim.validation import ConfigurationError, one_of, require_keys
+from mass_sim.vessel import VesselParameters
+
+
+class Disturbance(Protocol):
+    """An earth-frame disturbance force model."""
+
+    def force_earth(self, t_s: float, psi: float, eta_dot: Vec3) -> Vec3:
+        """U_d [N, N, N m] at time ``t_s`` [s], yaw ``psi`` [rad], earth velocity ``eta_dot``."""
+        ...
+
+
+class NoDisturbance:
+    """U_d = 0: calm water, for tests of the nominal closed loop."""
+
+    def force_earth(self, t_s: float, psi: float, eta_dot: Vec3) -> Vec3:
+        """Always zero."""
+        return (0.0, 0.0, 0.0)
+
+
+class PaperDisturbance:
+    """Eq. 29: Gamma from the body velocities, mapped to U_d as docs/model-and-laws.md says.
+
+    Gamma_u = 0.1 v^3 + 0.06 u + 0.01 sin t, Gamma_v = u v + 0.1 u + 0.01 sin t,
+    Gamma_r = 0.4 u r + v^2 + 0.01 sin t.
+
+    ``inertia_scaling=False`` (preset ``paper``): U_d = J(psi)^T Gamma (Gamma read as a force).
+    ``inertia_scaling=True`` (preset ``paper_literal``): U_d = M J(psi)^T Gamma with the
+    constant, non-symmetric M of Sec. 6 (the only place m32 enters).
+    """
+
+    def __init__(self, vessel: VesselParameters, inertia_scaling: bool) -> None:
+        self.inertia_scaling = inertia_scaling
+        self._m = vessel
+
+    def gamma(self, t_s: float, u: float, v: float, r: float) -> Vec3:
+        """Gamma of Eq. 29 at body velocities u, v [m/s], r [rad/s] and time ``t_s`` [s]."""
+        wave = 0.01 * math.sin(t_s)
+        return (0.1 * v * v * v + 0.06 * u + wave,
+                u * v + 0.1 * u + wave,
+                0.4 * u * r + v * v + wave)
+
+    def force_earth(self, t_s: float, psi: float, eta_dot: Vec3) -> Vec3:
+        """U_d = J^T Gamma, or M J^T Gamma with ``inertia_scaling``."""
+        c, s = math.cos(psi), math.sin(psi)
+        u = c * eta_dot[0] + s * eta_dot[1]
+        v = -s * eta_dot[0] + c * eta_dot[1]
+        g_u, g_v, g_r = self.gamma(t_s, u, v, eta_dot[2])
+        # J(psi)^T Gamma, exactly as Eq. 2 prints it.
+        jx = c * g_u + s * g_v
+        jy = -s * g_u + c * g_v
+        if not self.inertia_scaling:
+            return (jx, jy, g_r)
+        m = self._m
+        return (m.m11 * jx, m.m22 * jy + m.m23 * g_r, m.m32 * jy + m.m33 * g_r)
+
+
+DISTURBANCE_MODELS = ("none", "paper_eq29")
+
+
+def disturbance_from_mapping(mapping: Mapping[str, Any], vessel: VesselParameters,
+                             where: str = "disturbance") -> Disturbance:
+    """Build the disturbance named by ``mapping['model']`` (see :data:`DISTURBANCE_MODELS`)."""
+    require_keys(mapping, ("model", "inertia_scaling"), where)
+    model = one_of(mapping.get("model", "paper_eq29"), f"{where}.model", DISTURBANCE_MODELS)
+    if model == "none":
+        return NoDisturbance()
+    scaling = mapping.get("inertia_scaling", False)
+    if not isinstance(scaling, bool):
+        raise ConfigurationError(
+            f"parameter '{where}.inertia_scaling' must be true or false, got {scaling!r}"
+        )
+    return PaperDisturbance(vessel, inertia_scaling=scaling)

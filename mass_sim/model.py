@@ -1,0 +1,139 @@
+"""The earth-frame 3-DOF ship model of Eq. 2-3: M(eta) eta_ddot + C eta_dot + D eta_dot = U.
+
+State convention: eta = (x, y, psi) in the earth frame (NED, m, m, rad), eta_dot its time
+derivative. Forces are earth-frame generalized forces U = (F_x [N], F_y [N], tau_psi [N m]).
+
+Two forms of the same equations live here:
+
+- the matrices of Eq. 3 (:meth:`ShipModel.inertia_matrix`, ``coriolis_matrix``,
+  ``damping_matrix``) as numpy arrays, transcribed from the paper for review and analysis;
+- scalar fast paths (:meth:`ShipModel.nominal_forces`, ``inertia_times``, ``acceleration``)
+  used in the 1 kHz loops. They use M(eta) = J M_sym J^T, C eta_dot = J M_sym dJ^T/dt eta_dot
+  and D eta_dot = J D_b nu, with nu = J^T eta_dot; the tests check them against the matrices.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mass_sim.kinematics import Vec3
+from mass_sim.validation import one_of
+from mass_sim.vessel import VesselParameters
+
+CORIOLIS_FORMS = ("derived", "printed")
+
+
+class ShipModel:
+    """Eq. 2-3 for one set of vessel parameters.
+
+    ``coriolis='derived'`` (default) uses C = J M_sym dJ^T/dt; ``'printed'`` flips the sign of
+    entry (1, 2) as the paper prints it (docs/model-and-laws.md).
+    """
+
+    def __init__(self, vessel: VesselParameters, coriolis: str = "derived") -> None:
+        self.vessel = vessel
+        self.coriolis = one_of(coriolis, "coriolis", CORIOLIS_FORMS)
+        self._printed = coriolis == "printed"
+        determinant = vessel.m22 * vessel.m33 - vessel.m23 * vessel.m23
+        # Inverse of M_sym = [[m11, 0, 0], [0, m22, m23], [0, m23, m33]].
+        self._inv_m11 = 1.0 / vessel.m11
+        self._inv_22 = vessel.m33 / determinant
+        self._inv_23 = -vessel.m23 / determinant
+        self._inv_33 = vessel.m22 / determinant
+
+    def damping_coefficients(self, u: float, v: float, r: float) -> tuple[float, ...]:
+        """(d11, d22, d23, d32, d33) of Eq. 30 at the body velocities u, v [m/s], r [rad/s]."""
+        p = self.vessel
+        au, av, ar = abs(u), abs(v), abs(r)
+        return (
+            p.d11[0] + p.d11[1] * au + p.d11[2] * u * u,
+            p.d22[0] + p.d22[1] * av + p.d22[2] * ar,
+            p.d23[0] + p.d23[1] * av + p.d23[2] * ar,
+            p.d32[0] + p.d32[1] * av + p.d32[2] * ar,
+            p.d33[0] + p.d33[1] * av + p.d33[2] * ar,
+        )
+
+    # --- Eq. 3 as matrices --------------------------------------------------------------
+
+    def inertia_matrix(self, psi: float) -> np.ndarray:
+        """M(eta) of Eq. 3 [kg, kg m], 3x3."""
+        p = self.vessel
+        c, s = math.cos(psi), math.sin(psi)
+        return np.array([
+            [p.m11 * c * c + p.m22 * s * s, (p.m11 - p.m22) * s * c, -p.m23 * s],
+            [(p.m11 - p.m22) * s * c, p.m11 * s * s + p.m22 * c * c, p.m23 * c],
+            [-p.m23 * s, p.m23 * c, p.m33],
+        ])
+
+    def coriolis_matrix(self, psi: float, eta_dot: Vec3) -> np.ndarray:
+        """C(eta, eta_dot) of Eq. 3, in the form selected by ``coriolis``."""
+        p = self.vessel
+        c, s = math.cos(psi), math.sin(psi)
+        r = eta_dot[2]
+        entry_12 = r * (p.m11 * c * c + p.m22 * s * s)
+        return np.array([
+            [r * (p.m22 - p.m11) * s * c, -entry_12 if self._printed else entry_12, 0.0],
+            [-r * (p.m11 * s * s + p.m22 * c * c), r * (p.m11 - p.m22) * s * c, 0.0],
+            [-r * p.m23 * c, -r * p.m23 * s, 0.0],
+        ])
+
+    def damping_matrix(self, psi: float, eta_dot: Vec3) -> np.ndarray:
+        """D(eta, eta_dot) of Eq. 3 = J D_b J^T, D_b from Eq. 30 at the body velocities."""
+        c, s = math.cos(psi), math.sin(psi)
+        u = c * eta_dot[0] + s * eta_dot[1]
+        v = -s * eta_dot[0] + c * eta_dot[1]
+        d11, d22, d23, d32, d33 = self.damping_coefficients(u, v, eta_dot[2])
+        return np.array([
+            [d11 * c * c + d22 * s * s, (d11 - d22) * s * c, -d23 * s],
+            [(d11 - d22) * s * c, d11 * s * s + d22 * c * c, d23 * c],
+            [-d32 * s, d32 * c, d33],
+        ])
+
+    # --- fast scalar paths --------------------------------------------------------------
+
+    def nominal_forces(self, psi: float, eta_dot: Vec3) -> Vec3:
+        """N = C(eta, eta_dot) eta_dot + D(eta, eta_dot) eta_dot (Eq. 5), earth frame [N, N m]."""
+        p = self.vessel
+        c, s = math.cos(psi), math.sin(psi)
+        xd, yd, r = eta_dot
+        u = c * xd + s * yd
+        v = -s * xd + c * yd
+        d11, d22, d23, d32, d33 = self.damping_coefficients(u, v, r)
+        # Body frame: M_sym (dJ^T/dt eta_dot) = M_sym (r v, -r u, 0), plus D_b nu.
+        bx = p.m11 * r * v + d11 * u
+        by = -p.m22 * r * u + d22 * v + d23 * r
+        bn = -p.m23 * r * u + d32 * v + d33 * r
+        fx = c * bx - s * by
+        fy = s * bx + c * by
+        if self._printed:
+            fx -= 2.0 * r * (p.m11 * c * c + p.m22 * s * s) * yd
+        return (fx, fy, bn)
+
+    def inertia_times(self, psi: float, a: Vec3) -> Vec3:
+        """M(eta) @ a = J M_sym J^T a, for an earth-frame acceleration-like vector ``a``."""
+        p = self.vessel
+        c, s = math.cos(psi), math.sin(psi)
+        ab_x = c * a[0] + s * a[1]
+        ab_y = -s * a[0] + c * a[1]
+        fb_x = p.m11 * ab_x
+        fb_y = p.m22 * ab_y + p.m23 * a[2]
+        fb_n = p.m23 * ab_y + p.m33 * a[2]
+        return (c * fb_x - s * fb_y, s * fb_x + c * fb_y, fb_n)
+
+    def acceleration(self, psi: float, eta_dot: Vec3, force: Vec3) -> Vec3:
+        """eta_ddot = M(eta)^-1 (force - N(eta, eta_dot)) [m/s^2, rad/s^2] (Eq. 2).
+
+        ``force`` is the earth-frame sum U_c + U_d [N, N m].
+        """
+        nx, ny, nn = self.nominal_forces(psi, eta_dot)
+        c, s = math.cos(psi), math.sin(psi)
+        gx, gy, gn = force[0] - nx, force[1] - ny, force[2] - nn
+        # M(eta)^-1 = J M_sym^-1 J^T.
+        bx = c * gx + s * gy
+        by = -s * gx + c * gy
+        ab_x = self._inv_m11 * bx
+        ab_y = self._inv_22 * by + self._inv_23 * gn
+        ab_n = self._inv_23 * by + self._inv_33 * gn
+        return (c * ab_x - s * ab_y, s * ab_x + c * ab_y, ab_n)

@@ -1,0 +1,80 @@
+"""The plant side of a scenario file (``config/scenarios/<name>.yaml``, section ``plant``).
+
+It names the vessel, the Coriolis form, the disturbance, the plant-model mismatch, the
+initial state and the integration step; :func:`build_plant` turns it into a :class:`Plant`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from mass_sim.config_files import config_file
+from mass_sim.disturbance import disturbance_from_mapping
+from mass_sim.integrator import State
+from mass_sim.model import CORIOLIS_FORMS, ShipModel
+from mass_sim.plant import Plant
+from mass_sim.validation import (
+    finite_float,
+    finite_vector,
+    one_of,
+    require_keys,
+    sub_mapping,
+)
+from mass_sim.vessel import VesselParameters
+
+PLANT_KEYS = ("dt_s", "vessel", "coriolis", "disturbance", "mismatch", "initial_state")
+
+
+@dataclass(frozen=True)
+class PlantScenario:
+    """Everything the plant needs: vessel, model options, disturbance, x0 and dt [s]."""
+
+    vessel: VesselParameters
+    coriolis: str
+    disturbance: Mapping[str, Any]
+    inertia_factor: float
+    damping_factor: float
+    initial_state: State
+    dt_s: float
+
+    def nominal_model(self) -> ShipModel:
+        """The model as the controller knows it (no mismatch)."""
+        return ShipModel(self.vessel, self.coriolis)
+
+    def build_plant(self) -> Plant:
+        """The simulated ship: vessel scaled by the mismatch factors, with its disturbance."""
+        true_vessel = self.vessel.scaled(self.inertia_factor, self.damping_factor)
+        return Plant(ShipModel(true_vessel, self.coriolis),
+                     disturbance_from_mapping(self.disturbance, true_vessel))
+
+
+def plant_scenario_from_mapping(mapping: Mapping[str, Any],
+                                where: str = "plant") -> PlantScenario:
+    """Validate the ``plant`` section of a scenario file."""
+    require_keys(mapping, PLANT_KEYS, where)
+    vessel_name = mapping.get("vessel", "paper_mass")
+    vessel = VesselParameters.from_yaml(config_file("vessels", vessel_name))
+    mismatch = sub_mapping(mapping, "mismatch", where)
+    require_keys(mismatch, ("inertia_factor", "damping_factor"), f"{where}.mismatch")
+    initial = sub_mapping(mapping, "initial_state", where)
+    require_keys(initial, ("eta", "eta_dot"), f"{where}.initial_state")
+    eta = finite_vector(initial.get("eta", [0.0, 0.0, 0.0]), f"{where}.initial_state.eta")
+    eta_dot = finite_vector(initial.get("eta_dot", [0.0, 0.0, 0.0]),
+                            f"{where}.initial_state.eta_dot")
+    disturbance = sub_mapping(mapping, "disturbance", where, {"model": "paper_eq29"})
+    scenario = PlantScenario(
+        vessel=vessel,
+        coriolis=one_of(mapping.get("coriolis", "derived"), f"{where}.coriolis",
+                        CORIOLIS_FORMS),
+        disturbance=disturbance,
+        inertia_factor=finite_float(mismatch.get("inertia_factor", 1.0),
+                                    f"{where}.mismatch.inertia_factor", strictly_positive=True),
+        damping_factor=finite_float(mismatch.get("damping_factor", 1.0),
+                                    f"{where}.mismatch.damping_factor", strictly_positive=True),
+        initial_state=eta + eta_dot,
+        dt_s=finite_float(mapping.get("dt_s", 0.001), f"{where}.dt_s", strictly_positive=True),
+    )
+    scenario.build_plant()  # validates the disturbance section now, not mid-run
+    return scenario
