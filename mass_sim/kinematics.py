@@ -34,7 +34,9 @@ def body_from_earth(psi: float, earth: Vec3) -> Vec3:
 
 def wrap_to_pi(angle: float) -> float:
     """Wrap an angle [rad] into [-pi, pi); works elementwise on numpy arrays too."""
-    return (angle + math.pi) % TWO_PI - math.pi
+    wrapped = (angle + math.pi) % TWO_PI - math.pi
+    # Just below -pi the float modulo rounds up to 2 pi, which would give +pi.
+    return wrapped - TWO_PI * (wrapped >= math.pi)
 
 
 def unwrap_yaw(previous_unwrapped: float, measured: float) -> float:
