@@ -1,0 +1,239 @@
+"""``reproduce``: regenerate docs/reproduction.md and its figures from the offline loop.
+
+    python -m mass_control.reproduce [--docs DIR]
+
+Runs both presets (paper, paper_literal) for all three laws over the scenario duration,
+writes the Eq. 32 tables beside the paper's Table 2 with ratios, the checks of the paper's
+qualitative claims, divergence times, and the figures in ``<docs>/figures/``. Every number
+in the page comes from this run; nothing is fitted to the paper.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from mass_control.closed_loop import ClosedLoopRun
+from mass_control.laws import LAW_NAMES
+from mass_control.metrics import BODY_AXES, EARTH_AXES, run_metrics
+from mass_control.paper_reference import PAPER_TABLE_2
+from mass_control.plots import LAW_TITLES, comparison_figure, run_figures
+from mass_control.scenario import Scenario, load_scenario
+from mass_control.simulate import simulate_law
+
+PRESETS = ("paper", "paper_literal")
+DEFAULT_DOCS = Path(__file__).resolve().parents[1] / "docs"
+
+
+def _effort_table(runs: dict[str, ClosedLoopRun], frame: str) -> list[str]:
+    axes = BODY_AXES if frame == "body" else EARTH_AXES
+    key = "effort_eq32_body" if frame == "body" else "effort_eq32"
+    header = " | ".join(f"{axis}: ours / paper (ratio)" for axis in axes)
+    lines = [f"| law | {header} |", "|---" * (len(axes) + 1) + "|"]
+    for law, run in runs.items():
+        if not run.bounded:
+            lines.append(f"| {LAW_TITLES[law]} | diverged at t = {run.diverged_at_s:.3f} s "
+                         f"({run.divergence_reason}) | | |")
+            continue
+        ours = run_metrics(run.series)[key]
+        cells = []
+        for axis, paper_axis in zip(axes, BODY_AXES, strict=True):
+            paper = PAPER_TABLE_2[law][paper_axis]
+            cells.append(f"{ours[axis]:.4f} / {paper:.4f} ({ours[axis] / paper:.3f})")
+        lines.append(f"| {LAW_TITLES[law]} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _parts_table(runs: dict[str, ClosedLoopRun]) -> list[str]:
+    lines = ["| law | mean abs U x / y / psi | mean abs e x / y / psi | "
+             "mean abs tau surge / sway / yaw | RMS e after 10 s x / y / psi | "
+             "max abs U x / y / psi | chattering x / y / psi |",
+             "|---|---|---|---|---|---|---|"]
+    for law, run in runs.items():
+        if not run.bounded:
+            continue
+        m = run_metrics(run.series)
+
+        def cell(block: str, axes: tuple[str, ...] = EARTH_AXES, digits: int = 3,
+                 metrics: dict = m) -> str:
+            return " / ".join(f"{metrics[block][axis]:.{digits}f}" for axis in axes)
+
+        lines.append(f"| {LAW_TITLES[law]} | {cell('mean_abs_u')} | {cell('mean_abs_e')} | "
+                     f"{cell('mean_abs_tau_body', BODY_AXES)} | "
+                     f"{cell('rms_error_after_10s', digits=4)} | {cell('max_abs_u', digits=1)} | "
+                     f"{cell('chattering', digits=1)} |")
+    return lines
+
+
+def _claims(runs: dict[str, ClosedLoopRun]) -> list[str]:
+    """The paper's qualitative claims, each checked against this run's numbers."""
+    if not all(run.bounded for run in runs.values()):
+        return ["Not checked: a run diverged."]
+    metrics = {law: run_metrics(run.series) for law, run in runs.items()}
+    effort = {law: sum(m["effort_eq32_body"].values()) for law, m in metrics.items()}
+    early_peak = {}
+    for law, run in runs.items():
+        first = run.series.t_s < 5.0
+        early_peak[law] = float(np.abs(run.series.to_body(run.series.u_earth)[first]).max())
+    overshoot_y = {law: m["overshoot"]["y"] for law, m in metrics.items()}
+
+    def verdict(holds: bool) -> str:
+        return "holds" if holds else "does not hold"
+
+    def listing(values: dict[str, float], unit: str) -> str:
+        return ", ".join(f"{LAW_TITLES[law]} {value:.3f}{unit}" for law, value in values.items())
+
+    order = effort["cst"] > effort["st_tde"] > effort["ast_tde"]
+    return [
+        "| claim of the paper | our numbers | verdict |", "|---|---|---|",
+        f"| Table 2: total effort CST > ST-TDE > AST-TDE | sum of the three body-frame Eq. 32 "
+        f"values: {listing(effort, '')} | {verdict(order)} |",
+        f"| Fig. 3-5 (a): CST overshoots more than the TDE laws | y-error overshoot: "
+        f"{listing(overshoot_y, ' m')} | "
+        f"{verdict(overshoot_y['cst'] > max(overshoot_y['st_tde'], overshoot_y['ast_tde']))} |",
+        f"| Fig. 3-5 (b): smaller initial commands with TDE | peak body-frame command in the "
+        f"first 5 s: {listing(early_peak, ' N')} | "
+        f"{verdict(early_peak['cst'] > max(early_peak['st_tde'], early_peak['ast_tde']))} |",
+    ]
+
+
+def _tde_accuracy(runs: dict[str, ClosedLoopRun]) -> list[str]:
+    lines = []
+    for law, run in runs.items():
+        series = run.series
+        if series.tde_estimate is None or not run.bounded:
+            continue
+        late = series.t_s[1:] >= 10.0
+        error = np.abs(series.tde_estimate[1:] - series.perturbation_true[:-1])[late].max(0)
+        peak = np.abs(series.perturbation_true[:-1][late]).max(0)
+        lines.append(f"- {LAW_TITLES[law]}: max |P~_k - P(t_(k-1))| after 10 s = "
+                     + ", ".join(f"{e:.2e}" for e in error)
+                     + " (x, y, psi; N, N, N m) against peaks of "
+                     + ", ".join(f"{p:.2f}" for p in peak) + ".")
+    return lines
+
+
+def _preset_section(preset: str, runs: dict[str, ClosedLoopRun], figures: Path,
+                    docs: Path) -> list[str]:
+    scenario = load_scenario(preset)
+    lines = [f"## Preset `{preset}`", "", scenario.description, ""]
+    lines += ["### Eq. 32 in the body frame (the frame of Table 2: surge, sway, yaw)", ""]
+    lines += [*_effort_table(runs, "body"), ""]
+    lines += ["### Eq. 32 in the earth frame (x, y, psi) against the same Table 2 columns", ""]
+    lines += [*_effort_table(runs, "earth"), ""]
+    bounded = {law: run for law, run in runs.items() if run.bounded}
+    if bounded:
+        lines += ["### The two parts of Eq. 32 and the other metrics", ""]
+        lines += [*_parts_table(runs), ""]
+        lines += ["### The paper's qualitative claims", "", *_claims(runs), ""]
+        tde = _tde_accuracy(runs)
+        if tde:
+            lines += ["### TDE estimate against the true perturbation", "", *tde, ""]
+    comparison = comparison_figure({law: run.series for law, run in runs.items()},
+                                   figures / f"{preset}_comparison.png",
+                                   f"preset {preset}: tracking errors and paths")
+    lines += [f"![{preset}: all laws]({comparison.relative_to(docs)})", ""]
+    if preset == "paper":
+        for law, run in bounded.items():
+            lines.append(f"#### {LAW_TITLES[law]}")
+            lines.append("")
+            for path in run_figures(run.series, law, figures):
+                lines.append(f"![{path.stem}]({path.relative_to(docs)})")
+            lines.append("")
+    return lines
+
+
+HEADER = """# Reproduction of the paper's simulation study
+
+Generated by `make reproduce` (`python -m mass_control.reproduce`); do not edit by hand.
+Model, disturbance, reference and laws as in the shared `model-and-laws.md` and
+`docs/decisions.md`; RK4 at dt = 1 ms, 100 s, the paper's Table 1 gains, no parameter fitted.
+"""
+
+WHY_TABLE_2_DIFFERS = """The absolute Table 2 values are not expected to match: the paper
+does not say how its n samples are taken, in which frame |u| is summed, how the integral and
+the TDE history start, nor the adaptation constants mu, k1_min, eta_m; the shared spec fixes
+each of these, so the ratios measure those choices as much as the laws. The paper's Figs. 3-5
+are not in the text we have, so our figures follow their layout but their shapes are not
+compared."""
+
+WHY_LITERAL_DIVERGES = """Read literally (U_d = M J^T Gamma), Gamma_v = u v multiplied by m22
+acts as a negative sway damping of rate u: the spec predicts that the closed loops are not
+stable, and a diverged run gets no metric (its numbers would look fine and mean nothing).
+The last table shows which of the literal options does it, each alone."""
+
+
+def _summary(results: dict[str, dict[str, ClosedLoopRun]]) -> list[str]:
+    """What reproduces and what does not, stated from this run's numbers."""
+    lines = ["## Summary", ""]
+    for preset, runs in results.items():
+        bounded = [LAW_TITLES[law] for law, run in runs.items() if run.bounded]
+        diverged = [f"{LAW_TITLES[law]} at {run.diverged_at_s:.3f} s"
+                    for law, run in runs.items() if not run.bounded]
+        lines.append(f"- Preset `{preset}`: bounded: {', '.join(bounded) or 'none'}; "
+                     f"diverged: {', '.join(diverged) or 'none'}.")
+    lines += ["", WHY_TABLE_2_DIFFERS, "", WHY_LITERAL_DIVERGES, ""]
+    return lines
+
+
+LITERAL_OPTIONS = (
+    ("U_d = M J^T Gamma (inertia scaling)",
+     lambda sc: replace(sc, plant=replace(sc.plant, disturbance={
+         "model": "paper_eq29", "inertia_scaling": True}))),
+    ("Coriolis entry (1,2) as printed",
+     lambda sc: replace(sc, plant=replace(sc.plant, coriolis="printed"))),
+    ("Eq. 11 adaptation as printed (AST-TDE only)",
+     lambda sc: replace(sc, law_overrides={"ast_tde": {"adaptation": "paper"}})),
+)
+
+
+def _ablation(paper: Scenario) -> list[str]:
+    """Which literal reading breaks the loop: each option alone on top of preset paper."""
+    lines = ["## Which literal reading causes the divergence", "",
+             "Each option of `paper_literal` alone, on top of preset `paper`:", "",
+             "| option alone | " + " | ".join(LAW_TITLES[law] for law in LAW_NAMES) + " |",
+             "|---" * (len(LAW_NAMES) + 1) + "|"]
+    for label, apply in LITERAL_OPTIONS:
+        scenario = apply(paper)
+        cells = []
+        for law in LAW_NAMES:
+            run = simulate_law(scenario, law)
+            cells.append("bounded" if run.bounded else f"diverged at {run.diverged_at_s:.3f} s")
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return [*lines, ""]
+
+
+def write_reproduction(docs: Path) -> Path:
+    """Run everything and write ``<docs>/reproduction.md`` with ``<docs>/figures/*.png``."""
+    figures = docs / "figures"
+    figures.mkdir(parents=True, exist_ok=True)
+    results = {}
+    for preset in PRESETS:
+        scenario = load_scenario(preset)
+        results[preset] = {law: simulate_law(scenario, law) for law in LAW_NAMES}
+        print(f"reproduce: preset {preset} simulated", file=sys.stderr)
+    lines = [HEADER, *_summary(results)]
+    for preset, runs in results.items():
+        lines += _preset_section(preset, runs, figures, docs)
+    lines += _ablation(load_scenario("paper"))
+    page = docs / "reproduction.md"
+    page.write_text("\n".join(lines).rstrip() + "\n")
+    return page
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command-line entry point."""
+    parser = argparse.ArgumentParser(prog="reproduce", description=__doc__.splitlines()[0])
+    parser.add_argument("--docs", type=Path, default=DEFAULT_DOCS,
+                        help="documentation directory to write into (default: the repo's docs/)")
+    args = parser.parse_args(argv)
+    print(f"wrote {write_reproduction(args.docs)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
