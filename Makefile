@@ -3,7 +3,7 @@
 #   make setup      create .venv/ and install requirements.txt (only when it changed), then build
 #   make build      colcon build into .build/ (isolated install: .build/install/mass_control/...)
 #   make test       ruff check + pytest (pytest's exit code, including 5 = no tests, fails it)
-#   make demo       offline simulation of all laws, paper preset
+#   make demo       the main job: all three laws, paper preset, table + runs/demo-offline/
 #   make reproduce  regenerate docs/reproduction.md
 #   make bench      closed-loop step benchmark
 #   make clean      remove .build/ (keeps the venv); make distclean removes .venv/ too
@@ -64,7 +64,8 @@ test: setup
 	cd $(ROOT) && $(PY) -m pytest -p no:cacheprovider
 
 demo: setup
-	cd $(ROOT) && $(PY) -m mass_control.simulate --law all --preset paper --duration 100
+	cd $(ROOT) && $(PY) -m mass_control.simulate --law all --preset paper --duration 100 \
+	    --out runs/demo-offline
 
 reproduce: setup
 	cd $(ROOT) && $(PY) -m mass_control.reproduce

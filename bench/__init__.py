@@ -1,0 +1,1 @@
+"""Benchmarks: run by command (``make bench``), printing figures; never timed assertions."""
