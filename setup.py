@@ -66,8 +66,10 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
-            # Entry points are added as their modules land: plant, controller, reference,
-            # recorder, replay, evaluate, sil.
+            # Entry points are added as their modules land: recorder, replay, evaluate, sil.
+            'plant = mass_sim.plant_node:main',
+            'controller = mass_control.controller_node:main',
+            'reference = mass_control.reference_node:main',
             'simulate = mass_control.simulate:main',
         ],
     },

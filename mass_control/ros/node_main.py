@@ -1,0 +1,38 @@
+"""Start-up and shutdown shared by every node executable.
+
+``run_node(build, spin)`` initialises rclpy with the process arguments (so ``--ros-args``
+reaches the node), builds the node, turns a ConfigurationError into one clear line on stderr
+and exit code 2, spins, and shuts down cleanly on Ctrl-C, SIGTERM or an external shutdown.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from mass_sim.validation import ConfigurationError
+
+EXIT_CONFIGURATION_ERROR = 2
+
+
+def run_node(executable: str, build: Callable[[], Node],
+             spin: Callable[[Node], int | None]) -> int:
+    """Run one node process; returns the exit code."""
+    rclpy.init(args=sys.argv)
+    node = None
+    try:
+        node = build()
+        return spin(node) or 0
+    except ConfigurationError as error:
+        print(f"{executable}: error: {error}", file=sys.stderr)
+        return EXIT_CONFIGURATION_ERROR
+    except (KeyboardInterrupt, ExternalShutdownException):
+        return 0
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()

@@ -1,0 +1,121 @@
+"""Declared, described and validated node parameters (docs/ros-interfaces.md, Parameters).
+
+Each node lists :class:`ParameterSpec` entries; :func:`declare_parameters` declares them
+with a descriptor (description, read-only flag, range where one applies) and validates the
+values it got from the command line or a ``--params-file``. A bad value raises
+ConfigurationError naming the node, the parameter, the value and what is allowed; the node's
+``main`` turns that into a message and exit code 2. :func:`refuse_invalid_changes` applies
+the same checks to live changes of the parameters that are not read-only.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rclpy.exceptions import (
+    InvalidParameterTypeException,
+    InvalidParameterValueException,
+    ParameterException,
+)
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from mass_sim.validation import ConfigurationError, finite_float, finite_vector, one_of
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One parameter: name, default, description and the rule its value must obey.
+
+    ``kind``: ``float`` (int accepted), ``int``, ``str``, ``bool``, ``float3`` (3 numbers).
+    ``minimum`` / ``strictly_positive`` bound numbers; ``choices`` restricts strings.
+    """
+
+    name: str
+    default: Any
+    description: str
+    kind: str = "float"
+    read_only: bool = True
+    minimum: float | None = None
+    strictly_positive: bool = False
+    choices: Sequence[str] = field(default_factory=tuple)
+
+    def descriptor(self) -> ParameterDescriptor:
+        """The ROS descriptor: description, read-only, numeric range where one applies."""
+        descriptor = ParameterDescriptor(description=self.description, read_only=self.read_only)
+        if self.choices:
+            descriptor.additional_constraints = f"one of {list(self.choices)}"
+        if self.kind in ("float", "float3"):
+            descriptor.dynamic_typing = True  # accept 1000 for 1000.0 from the command line
+            lower = self.minimum if self.minimum is not None else (
+                0.0 if self.strictly_positive else None)
+            if lower is not None and self.kind == "float":
+                descriptor.floating_point_range = [FloatingPointRange(
+                    from_value=lower, to_value=math.inf, step=0.0)]
+        return descriptor
+
+    def validate(self, value: Any, node_name: str) -> Any:
+        """The value converted to its Python type, or ConfigurationError."""
+        label = f"{node_name}.{self.name}"
+        if self.kind == "float":
+            return finite_float(value, label, minimum=self.minimum,
+                                strictly_positive=self.strictly_positive)
+        if self.kind == "float3":
+            return finite_vector(list(value) if not isinstance(value, str) else value, label,
+                                 minimum=self.minimum, strictly_positive=self.strictly_positive)
+        if self.kind == "int":
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise ConfigurationError(f"parameter '{label}' must be an integer, got {value!r}")
+            return int(finite_float(value, label, minimum=self.minimum,
+                                    strictly_positive=self.strictly_positive))
+        if self.kind == "bool":
+            if not isinstance(value, bool):
+                raise ConfigurationError(f"parameter '{label}' must be true or false, "
+                                         f"got {value!r}")
+            return value
+        if self.choices:
+            return one_of(value, label, self.choices)
+        if not isinstance(value, str):
+            raise ConfigurationError(f"parameter '{label}' must be a string, got {value!r}")
+        return value
+
+
+def declare_parameters(node: Node, specs: Sequence[ParameterSpec]) -> dict[str, Any]:
+    """Declare every spec on ``node`` and return the validated values by name."""
+    values = {}
+    for spec in specs:
+        try:
+            parameter = node.declare_parameter(spec.name, spec.default, spec.descriptor())
+        except (InvalidParameterTypeException, InvalidParameterValueException,
+                ParameterException) as error:
+            raise ConfigurationError(
+                f"parameter '{node.get_name()}.{spec.name}': {error}") from None
+        values[spec.name] = spec.validate(parameter.value, node.get_name())
+    return values
+
+
+def refuse_invalid_changes(node: Node, specs: Sequence[ParameterSpec],
+                           on_change: Callable[[str, Any], None] | None = None) -> None:
+    """Refuse live changes that fail validation; pass accepted ones to ``on_change``."""
+    by_name = {spec.name: spec for spec in specs}
+
+    def check(parameters: list[Parameter]) -> SetParametersResult:
+        accepted = []
+        for parameter in parameters:
+            spec = by_name.get(parameter.name)
+            if spec is None:
+                continue
+            try:
+                accepted.append((spec.name, spec.validate(parameter.value, node.get_name())))
+            except ConfigurationError as error:
+                return SetParametersResult(successful=False, reason=str(error))
+        if on_change is not None:
+            for name, value in accepted:
+                on_change(name, value)
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(check)

@@ -1,0 +1,289 @@
+"""``plant``: the simulated ship as a ROS 2 node (docs/nodes.md).
+
+Publishes ``odom`` (nav_msgs/Odometry) every step, ``plant/disturbance`` (the true U_d,
+earth frame) and ``/diagnostics``; subscribes ``wrench`` (body frame). Modes:
+
+- ``lockstep``: publishes ``/clock`` and the odometry of step k, waits for the wrench
+  stamped t_k (up to ``lockstep_timeout`` of wall time; then the step is counted as a fault
+  and the held command is applied), integrates, repeats. Same numbers as ``simulate``.
+- ``realtime``: a wall-clock loop at ``rate_hz`` with absolute deadlines; each step applies
+  the latest valid wrench (zero-order hold, zero after ``wrench_timeout``).
+
+All physics is in :class:`mass_sim.plant.Plant`; this file only wires it to topics.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerGuardCondition
+from rosgraph_msgs.msg import Clock
+
+from mass_control.ros.diagnostics import ERROR, OK, WARN, diagnostic_array
+from mass_control.ros.messages import (
+    fill_odometry,
+    fill_wrench,
+    ns_from_time,
+    time_from_ns,
+    wrench_vector,
+)
+from mass_control.ros.node_main import run_node
+from mass_control.ros.parameters import ParameterSpec, declare_parameters
+from mass_control.ros.qos import CLOCK_QOS, CONTROL_QOS
+from mass_sim.command_hold import CommandHold
+from mass_sim.config_files import config_file, load_yaml_mapping
+from mass_sim.measurement import command_from_body_wrench, odometry_from_state
+from mass_sim.scenario import plant_scenario_from_mapping
+
+NANOSECONDS = 1_000_000_000
+MODES = ("realtime", "lockstep")
+
+
+def plant_parameters(default_rate_hz: float) -> list[ParameterSpec]:
+    """The plant's parameters; the rate's default comes from the scenario's dt."""
+    return [
+        ParameterSpec("mode", "lockstep", "realtime: wall-clock loop; lockstep: wait for the "
+                      "wrench of every step and publish /clock", kind="str", choices=MODES),
+        ParameterSpec("rate_hz", default_rate_hz, "integration and odometry rate [Hz]",
+                      strictly_positive=True),
+        ParameterSpec("duration", 0.0, "simulated time [s] after which the node exits "
+                      "cleanly (0: run until stopped)", minimum=0.0),
+        ParameterSpec("start_time", 0.0, "realtime: ROS time [s] of the first sample "
+                      "(0: now); lockstep always starts at t = 0", minimum=0.0),
+        ParameterSpec("wrench_timeout", 0.1, "apply zero command when no valid wrench came "
+                      "for this long [s]", strictly_positive=True),
+        ParameterSpec("lockstep_timeout", 1.0, "lockstep: wall time [s] to wait for the wrench "
+                      "of a step before counting a fault and holding the last command",
+                      strictly_positive=True),
+        ParameterSpec("startup_timeout", 60.0, "lockstep: wall time [s] to wait for the first "
+                      "wrench (discovery, activation) before giving up", strictly_positive=True),
+        ParameterSpec("frame_id", "world_ned", "earth frame of odometry and disturbance",
+                      kind="str"),
+        ParameterSpec("child_frame_id", "base_link_frd", "body frame of the odometry twist",
+                      kind="str"),
+        ParameterSpec("realtime_priority", 50, "realtime: SCHED_FIFO priority to request "
+                      "(0: do not ask; refused quietly without the privilege)", kind="int",
+                      minimum=0),
+    ]
+
+
+class PlantNode(Node):
+    """The ship model behind the odometry/wrench contract."""
+
+    def __init__(self) -> None:
+        super().__init__("plant")
+        [scenario_name] = declare_parameters(self, [ParameterSpec(
+            "scenario", "paper", "scenario preset name or YAML path (config/scenarios)",
+            kind="str")]).values()
+        scenario = plant_scenario_from_mapping(
+            load_yaml_mapping(config_file("scenarios", scenario_name)).get("plant", {}),
+            f"{scenario_name}.plant")
+        self.params = declare_parameters(self, plant_parameters(1.0 / scenario.dt_s))
+        self.dt_ns = round(NANOSECONDS / self.params["rate_hz"])
+        self.dt_s = self.dt_ns / NANOSECONDS
+        self.plant = scenario.build_plant()
+        self.state = scenario.initial_state
+        self.hold = CommandHold(round(self.params["wrench_timeout"] * NANOSECONDS))
+        self.inbox: list[WrenchStamped] = []
+        self.counters = {"steps": 0, "same_step": 0, "late": 0, "missed": 0,
+                         "lockstep_timeouts": 0}
+        self._odometry = Odometry()
+        self._odometry.header.frame_id = self.params["frame_id"]
+        self._odometry.child_frame_id = self.params["child_frame_id"]
+        self._disturbance = WrenchStamped()
+        self._disturbance.header.frame_id = self.params["frame_id"]
+        self.odom_publisher = self.create_publisher(Odometry, "odom", CONTROL_QOS)
+        self.disturbance_publisher = self.create_publisher(WrenchStamped, "plant/disturbance",
+                                                           CONTROL_QOS)
+        self.diagnostics_publisher = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.clock_publisher = (self.create_publisher(Clock, "/clock", CLOCK_QOS)
+                                if self.params["mode"] == "lockstep" else None)
+        self.wrench_subscription = self.create_subscription(
+            WrenchStamped, "wrench", self.inbox.append, CONTROL_QOS)
+        self._wait_set = _rclpy.WaitSet(1, 1, 0, 0, 0, 0, self.context.handle)
+        self._sigint = SignalHandlerGuardCondition(self.context)
+        self.executor_for_services = rclpy.executors.SingleThreadedExecutor(context=self.context)
+        self.executor_for_services.add_node(self)
+
+    # --- one step ----------------------------------------------------------------------
+
+    def publish_sample(self, step: int, stamp_ns: int) -> None:
+        """Odometry (and /clock in lockstep) of the current state at ``stamp_ns``."""
+        if self.clock_publisher is not None:
+            self.clock_publisher.publish(Clock(clock=time_from_ns(stamp_ns)))
+        self.odom_publisher.publish(fill_odometry(self._odometry, stamp_ns,
+                                                  odometry_from_state(self.state)))
+        t_s = step * self.dt_s
+        state = self.state
+        disturbance = self.plant.disturbance.force_earth(t_s, state[2], state[3:])
+        self.disturbance_publisher.publish(fill_wrench(self._disturbance, stamp_ns, disturbance))
+
+    def take_wrenches(self, now_ns: int) -> None:
+        """Move every waiting wrench into the hold (newest last)."""
+        while True:
+            with self.wrench_subscription.handle:
+                taken = self.wrench_subscription.handle.take_message(
+                    WrenchStamped, self.wrench_subscription.raw)
+            if taken is None:
+                break
+            self.inbox.append(taken[0])
+        for message in self.inbox:
+            self.hold.offer(ns_from_time(message.header.stamp), wrench_vector(message), now_ns)
+        self.inbox.clear()
+
+    def integrate(self, step: int, stamp_ns: int) -> None:
+        """Advance the state by one step with the held command (body wrench -> earth)."""
+        tau = self.hold.command(stamp_ns)
+        if self.hold.stamp_ns == stamp_ns:
+            self.counters["same_step"] += 1
+        u_earth = command_from_body_wrench(self.state[2], tau)
+        self.state = self.plant.step(step * self.dt_s, self.state, u_earth, self.dt_s)
+        self.counters["steps"] += 1
+
+    def wait_for_wrench(self, stamp_ns: int, timeout_s: float) -> bool:
+        """Lockstep: block until the wrench stamped ``stamp_ns`` is held, or time out."""
+        deadline = time.monotonic() + timeout_s
+        while self.hold.stamp_ns != stamp_ns:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0.0 or not self.context.ok():
+                return False
+            self._wait_set.clear_entities()
+            self._wait_set.add_subscription(self.wrench_subscription.handle)
+            self._wait_set.add_guard_condition(self._sigint.handle)
+            self._wait_set.wait(int(min(remaining, 0.1) * NANOSECONDS))
+            self.take_wrenches(stamp_ns)
+        return True
+
+    def report(self, stamp_ns: int) -> None:
+        """Publish /diagnostics and serve parameter services (about once a second)."""
+        hold, counters = self.hold, self.counters
+        faults = counters["lockstep_timeouts"] + hold.rejected_non_finite + hold.timeouts
+        level = OK if faults == 0 else (WARN if counters["lockstep_timeouts"] == 0 else ERROR)
+        message = "running" if faults == 0 else "faults counted (see values)"
+        values = {"mode": self.params["mode"], **counters,
+                  "same_step_fraction": counters["same_step"] / max(counters["steps"], 1),
+                  "non_finite_wrenches": hold.rejected_non_finite,
+                  "wrench_timeouts": hold.timeouts}
+        self.diagnostics_publisher.publish(diagnostic_array(
+            stamp_ns, "mass_control: plant", self.get_name(), level, message, values))
+        self.executor_for_services.spin_once(timeout_sec=0.0)
+
+    # --- the loops ---------------------------------------------------------------------
+
+    def last_step(self) -> int | None:
+        """Number of samples to publish (duration / dt), or None to run forever."""
+        duration = self.params["duration"]
+        return round(duration / self.dt_s) if duration > 0.0 else None
+
+    def run_lockstep(self) -> int:
+        """Publish, wait for the answer, integrate; deterministic."""
+        steps = self.last_step()
+        report_every = max(1, round(1.0 / self.dt_s))
+        step = 0
+        while self.context.ok() and (steps is None or step < steps):
+            stamp_ns = step * self.dt_ns
+            self.publish_sample(step, stamp_ns)
+            if step == 0:
+                if not self._wait_for_first_wrench():
+                    return 0 if not self.context.ok() else 1
+            elif not self.wait_for_wrench(stamp_ns, self.params["lockstep_timeout"]):
+                if not self.context.ok():
+                    break
+                self.counters["lockstep_timeouts"] += 1
+                self.get_logger().warning(f"lockstep: no wrench for t = {stamp_ns} ns within "
+                                          f"{self.params['lockstep_timeout']} s; holding")
+            self.integrate(step, stamp_ns)
+            step += 1
+            if step % report_every == 0:
+                self.report(stamp_ns)
+        self.report(step * self.dt_ns)
+        return 0
+
+    def _wait_for_first_wrench(self) -> bool:
+        """Re-publish the first sample until the controller answers it (discovery, activation)."""
+        give_up = time.monotonic() + self.params["startup_timeout"]
+        while not self.wait_for_wrench(0, 0.2):
+            if not self.context.ok():
+                return False
+            if time.monotonic() > give_up:
+                self.get_logger().error(f"lockstep: no wrench answered the first odometry within "
+                                        f"{self.params['startup_timeout']} s; exiting")
+                return False
+            self.publish_sample(0, 0)
+            self.executor_for_services.spin_once(timeout_sec=0.0)
+        return True
+
+    def run_realtime(self) -> int:
+        """Absolute-deadline loop: sleep to tick k, take wrenches, integrate, publish."""
+        self._request_realtime_priority()
+        start_ns = self._realtime_start_ns()
+        steps = self.last_step()
+        report_every = max(1, round(1.0 / self.dt_s))
+        started = time.monotonic_ns()
+        step = 0
+        while self.context.ok() and (steps is None or step < steps):
+            stamp_ns = start_ns + step * self.dt_ns
+            self.publish_sample(step, stamp_ns)
+            lateness = self._sleep_until(started + (step + 1) * self.dt_ns)
+            if lateness > self.dt_ns:
+                self.counters["missed"] += 1
+            elif lateness > self.dt_ns // 10:
+                self.counters["late"] += 1
+            self.take_wrenches(stamp_ns)
+            self.integrate(step, stamp_ns)
+            step += 1
+            if step % report_every == 0:
+                self.report(stamp_ns)
+        return 0
+
+    def _realtime_start_ns(self) -> int:
+        start_ns = round(self.params["start_time"] * NANOSECONDS)
+        now_ns = self.get_clock().now().nanoseconds
+        if start_ns == 0:
+            return now_ns
+        time.sleep(max(0.0, (start_ns - now_ns) / NANOSECONDS))
+        return start_ns
+
+    @staticmethod
+    def _sleep_until(deadline_ns: int) -> int:
+        """Sleep to an absolute monotonic deadline, busy-waiting the last 200 us."""
+        remaining = deadline_ns - time.monotonic_ns()
+        if remaining > 200_000:
+            time.sleep((remaining - 200_000) / NANOSECONDS)
+        while time.monotonic_ns() < deadline_ns:
+            pass
+        return time.monotonic_ns() - deadline_ns
+
+    def _request_realtime_priority(self) -> None:
+        priority = self.params["realtime_priority"]
+        if priority <= 0:
+            return
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        except (AttributeError, OSError) as error:
+            self.get_logger().info(f"SCHED_FIFO {priority} not granted ({error}); running "
+                                   "with the default scheduler")
+
+
+def spin_plant(node: PlantNode) -> int:
+    """Run the loop of the configured mode."""
+    if node.params["mode"] == "lockstep":
+        return node.run_lockstep()
+    return node.run_realtime()
+
+
+def main() -> int:
+    """Entry point of the ``plant`` executable."""
+    return run_node("plant", PlantNode, spin_plant)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
