@@ -65,6 +65,10 @@ def plant_parameters(default_rate_hz: float) -> list[ParameterSpec]:
                       strictly_positive=True),
         ParameterSpec("startup_timeout", 60.0, "lockstep: wall time [s] to wait for the first "
                       "wrench (discovery, activation) before giving up", strictly_positive=True),
+        ParameterSpec("wait_for_subscribers", 0, "lockstep: before the first step, wait until "
+                      "this many subscriptions are matched on odom (e.g. 2: controller and "
+                      "recorder), so that no subscriber misses the start", kind="int",
+                      minimum=0),
         ParameterSpec("frame_id", "world_ned", "earth frame of odometry and disturbance",
                       kind="str"),
         ParameterSpec("child_frame_id", "base_link_frd", "body frame of the odometry twist",
@@ -208,8 +212,14 @@ class PlantNode(Node):
         return 0
 
     def _wait_for_first_wrench(self) -> bool:
-        """Re-publish the first sample until the controller answers it (discovery, activation)."""
+        """Re-publish the first sample until the controller answers it (discovery, activation).
+
+        With ``wait_for_subscribers`` it first waits for that many matched odom subscriptions.
+        """
         give_up = time.monotonic() + self.params["startup_timeout"]
+        while (self.odom_publisher.get_subscription_count() < self.params["wait_for_subscribers"]
+               and self.context.ok() and time.monotonic() < give_up):
+            self.executor_for_services.spin_once(timeout_sec=0.05)
         while not self.wait_for_wrench(0, 0.2):
             if not self.context.ok():
                 return False

@@ -5,15 +5,10 @@ tests do not depend on ``make build`` having run and leave nothing behind in the
 """
 
 import os
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import pytest
-
-REPO = Path(__file__).resolve().parents[1]
-PKG = 'mass_control'
+from ros_harness import PKG, REPO, output, run_installed
 
 EXEC_DEPENDS = [
     'rclpy',
@@ -29,28 +24,6 @@ EXEC_DEPENDS = [
     'python3-yaml',
     'python3-matplotlib',
 ]
-
-# Not resolved: in a venv, sys.executable's folder is the venv's bin/ (the python there is a
-# symlink to the base interpreter, whose folder has no colcon).
-VENV_BIN = Path(sys.executable).parent
-COLCON = VENV_BIN / 'colcon'
-
-
-def _child_env():
-    """Environment for child processes: venv first on PATH, no inherited bootstrap flag."""
-    env = dict(os.environ)
-    # Inherited without its LD_LIBRARY_PATH, this flag breaks the ROS wheels' imports.
-    env.pop('_ROS_WHEELS_BOOTSTRAP_COMPLETE', None)
-    env['PATH'] = os.pathsep.join([str(VENV_BIN), env.get('PATH', '')])
-    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-    return env
-
-
-def _output(proc):
-    return (
-        f'exit code {proc.returncode}\n--- stdout ---\n{proc.stdout}\n--- stderr ---\n{proc.stderr}'
-    )
-
 
 def _config_files():
     config = REPO / 'config'
@@ -133,44 +106,6 @@ def test_setup_py_has_no_tests_require():
 # --- (d), (e) a real colcon build ------------------------------------------------------------
 
 
-@pytest.fixture(scope='module')
-def colcon_install(tmp_path_factory):
-    """Build the package with colcon in a temporary workspace; return the install base."""
-    if not COLCON.exists():
-        pytest.skip(f'colcon not installed beside the running python ({COLCON}); run make setup')
-    root = tmp_path_factory.mktemp('colcon_ws')
-    ws = root / 'ws'
-    (ws / 'src').mkdir(parents=True)
-    (ws / 'src' / PKG).symlink_to(REPO, target_is_directory=True)
-    install = root / 'install'
-    cmd = [
-        str(COLCON),
-        '--log-base',
-        str(root / 'log'),
-        'build',
-        '--base-paths',
-        'src',
-        '--build-base',
-        str(root / 'build'),
-        '--install-base',
-        str(install),
-        '--event-handlers',
-        'console_cohesion+',
-    ]
-    proc = subprocess.run(
-        cmd,
-        cwd=ws,
-        env=_child_env(),
-        capture_output=True,
-        text=True,
-        timeout=240,
-        stdin=subprocess.DEVNULL,
-        check=False,
-    )
-    assert proc.returncode == 0, f'colcon build failed: {cmd}\n{_output(proc)}'
-    return install
-
-
 def test_install_has_simulate_executable(colcon_install):
     exe = colcon_install / PKG / 'lib' / PKG / 'simulate'
     assert exe.is_file(), f'{exe} missing'
@@ -194,34 +129,8 @@ def test_install_has_every_config_file(colcon_install):
     assert not missing, f'config files not installed under {share_config}: {missing}'
 
 
-def _ros_run_env(install):
-    """What sourcing install/setup.bash gives (its hooks): the package on PYTHONPATH and
-    AMENT_PREFIX_PATH. The venv is on AMENT_PREFIX_PATH too, for the message packages."""
-    prefix = install / PKG
-    env = _child_env()
-    site = sorted(prefix.glob('lib/python3*/site-packages'))
-    assert site, f'no lib/python3*/site-packages under {prefix}'
-    env['PYTHONPATH'] = os.pathsep.join(p for p in [str(site[0]), env.get('PYTHONPATH', '')] if p)
-    env['AMENT_PREFIX_PATH'] = os.pathsep.join(
-        p for p in [str(prefix), sys.prefix, env.get('AMENT_PREFIX_PATH', '')] if p
-    )
-    return env
-
-
-@pytest.mark.needs_simulate
-def test_installed_simulate_help_runs(colcon_install, tmp_path):
-    """Depends on mass_control/simulate.py (entry point mass_control.simulate:main)."""
-    exe = colcon_install / PKG / 'lib' / PKG / 'simulate'
+def test_installed_simulate_help_runs(colcon_install):
     # Exec the file directly, as `ros2 run mass_control simulate --help` does.
-    proc = subprocess.run(
-        [str(exe), '--help'],
-        cwd=tmp_path,
-        env=_ros_run_env(colcon_install),
-        capture_output=True,
-        text=True,
-        timeout=60,
-        stdin=subprocess.DEVNULL,
-        check=False,
-    )
-    assert proc.returncode == 0, f'{exe} --help failed\n{_output(proc)}'
-    assert 'usage' in (proc.stdout + proc.stderr).lower(), _output(proc)
+    proc = run_installed(colcon_install, 'simulate', '--help')
+    assert proc.returncode == 0, output(proc)
+    assert 'usage' in (proc.stdout + proc.stderr).lower(), output(proc)

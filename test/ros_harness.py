@@ -1,0 +1,187 @@
+"""Running the package the way a ROS user does: a colcon install, node processes, DDS.
+
+Every process gets its own ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, runs
+under a hard timeout, and is killed by PID when the test ends (SIGINT first, then SIGKILL:
+rclpy processes may ignore SIGTERM).
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+PKG = "mass_control"
+VENV_BIN = Path(sys.executable).parent  # not resolved: the venv's bin/, where colcon is
+COLCON = VENV_BIN / "colcon"
+_domains = itertools.count()
+
+
+def unique_domain_id() -> int:
+    """A domain id in 10..99 that differs between calls and between concurrent test runs."""
+    return 10 + (os.getpid() * 13 + next(_domains) * 7) % 90
+
+
+def child_env(domain_id: int | None = None) -> dict[str, str]:
+    """Environment for child processes: venv first on PATH, isolated DDS traffic."""
+    env = dict(os.environ)
+    env.pop("_ROS_WHEELS_BOOTSTRAP_COMPLETE", None)  # breaks imports without its LD path
+    env["PATH"] = os.pathsep.join([str(VENV_BIN), env.get("PATH", "")])
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    if domain_id is not None:
+        env["ROS_DOMAIN_ID"] = str(domain_id)
+    return env
+
+
+def output(proc: subprocess.CompletedProcess) -> str:
+    """Exit code, stdout and stderr, for assertion messages."""
+    return (f"exit code {proc.returncode}\n--- stdout ---\n{proc.stdout}\n"
+            f"--- stderr ---\n{proc.stderr}")
+
+
+def colcon_build(root: Path) -> Path:
+    """Build the package with colcon in ``root``/ws (src/mass_control -> repo); install base."""
+    ws = root / "ws"
+    (ws / "src").mkdir(parents=True)
+    (ws / "src" / PKG).symlink_to(REPO, target_is_directory=True)
+    install = root / "install"
+    cmd = [str(COLCON), "--log-base", str(root / "log"), "build", "--base-paths", "src",
+           "--build-base", str(root / "build"), "--install-base", str(install),
+           "--event-handlers", "console_cohesion+"]
+    proc = subprocess.run(cmd, cwd=ws, env=child_env(), capture_output=True, text=True,
+                          timeout=240, stdin=subprocess.DEVNULL, check=False)
+    if proc.returncode != 0:
+        raise RuntimeError(f"colcon build failed: {cmd}\n{output(proc)}")
+    return install
+
+
+def installed_env(install: Path, domain_id: int | None = None) -> dict[str, str]:
+    """What sourcing install/setup.bash gives: the package on PYTHONPATH and
+    AMENT_PREFIX_PATH (the venv is on AMENT_PREFIX_PATH too, for the message packages)."""
+    prefix = install / PKG
+    env = child_env(domain_id)
+    site = sorted(prefix.glob("lib/python3*/site-packages"))
+    if not site:
+        raise RuntimeError(f"no lib/python3*/site-packages under {prefix}")
+    env["PYTHONPATH"] = os.pathsep.join(p for p in [str(site[0]), env.get("PYTHONPATH", "")]
+                                        if p)
+    env["AMENT_PREFIX_PATH"] = os.pathsep.join(
+        p for p in [str(prefix), sys.prefix, env.get("AMENT_PREFIX_PATH", "")] if p)
+    return env
+
+
+def executable(install: Path, name: str) -> Path:
+    """``install/mass_control/lib/mass_control/<name>``: what ``ros2 run`` executes."""
+    return install / PKG / "lib" / PKG / name
+
+
+def run_installed(install: Path, name: str, *args: str, domain_id: int | None = None,
+                  timeout: float = 60) -> subprocess.CompletedProcess:
+    """Run an installed executable to completion (hard timeout) and capture its output."""
+    return subprocess.run([str(executable(install, name)), *args],
+                          env=installed_env(install, domain_id), capture_output=True, text=True,
+                          timeout=timeout, stdin=subprocess.DEVNULL, check=False)
+
+
+class NodeProcesses:
+    """Node processes of one test, all stopped by PID at the end."""
+
+    def __init__(self, install: Path, domain_id: int, log_dir: Path) -> None:
+        self.install, self.domain_id, self.log_dir = install, domain_id, log_dir
+        self.procs: dict[str, subprocess.Popen] = {}
+
+    def start(self, label: str, name: str, *args: str) -> subprocess.Popen:
+        """Start ``name`` with ``args``; stdout+stderr go to ``<log_dir>/<label>.log``."""
+        log = open(self.log_dir / f"{label}.log", "w")  # noqa: SIM115 (closed with the process)
+        proc = subprocess.Popen([str(executable(self.install, name)), *args],
+                                env=installed_env(self.install, self.domain_id), stdout=log,
+                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        proc.log_file = log
+        self.procs[label] = proc
+        return proc
+
+    def log(self, label: str) -> str:
+        """What the process printed so far."""
+        return (self.log_dir / f"{label}.log").read_text()
+
+    def wait(self, label: str, timeout: float) -> int:
+        """Wait for a process to exit by itself; kill it and fail after ``timeout``."""
+        try:
+            return self.procs[label].wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.stop(label)
+            raise AssertionError(f"{label} did not exit within {timeout} s:\n"
+                                 f"{self.log(label)}") from None
+
+    def stop(self, label: str) -> None:
+        """SIGINT, then SIGKILL after 5 s."""
+        proc = self.procs[label]
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+            try:
+                proc.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait(timeout=5)
+        proc.log_file.close()
+
+    def stop_all(self) -> None:
+        """Stop every process still running."""
+        for label in list(self.procs):
+            self.stop(label)
+
+
+class TopicRecorder:
+    """An in-process rclpy node (own context and domain) keeping every message it receives."""
+
+    def __init__(self, domain_id: int, topics: dict[str, tuple[type, object]]) -> None:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+
+        os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node("test_recorder", context=self.context)
+        self.messages: dict[str, list] = {topic: [] for topic in topics}
+        for topic, (kind, qos) in topics.items():
+            self.node.create_subscription(kind, topic, self.messages[topic].append, qos)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _spin(self) -> None:
+        from rclpy.executors import ExternalShutdownException
+
+        try:
+            while self.context.ok():
+                self.executor.spin_once(timeout_sec=0.05)
+        except ExternalShutdownException:
+            pass  # close() shut the context down while the executor waited
+
+    def wait_for(self, topic: str, count: int, timeout: float) -> list:
+        """Block until ``count`` messages arrived on ``topic`` (or ``timeout`` passed)."""
+        end = time.monotonic() + timeout
+        while len(self.messages[topic]) < count and time.monotonic() < end:
+            time.sleep(0.02)
+        return self.messages[topic]
+
+    def wait_for_publishers(self, topic: str, count: int, timeout: float) -> None:
+        """Block until ``count`` publishers of ``topic`` are known, then let matching settle."""
+        end = time.monotonic() + timeout
+        while self.node.count_publishers(topic) < count:
+            if time.monotonic() > end:
+                raise AssertionError(f"no {count} publisher(s) of {topic} within {timeout} s")
+            time.sleep(0.05)
+        time.sleep(0.5)  # the writer side matches the reader about as fast; give it margin
+
+    def close(self) -> None:
+        """Shut the context down and join the spinning thread."""
+        self.context.try_shutdown()
+        self._thread.join(timeout=5)

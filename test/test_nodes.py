@@ -1,0 +1,102 @@
+"""The plant, reference and controller executables from a colcon install, over real DDS."""
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from ros_harness import TopicRecorder, output, run_installed
+
+from mass_control.metrics import run_metrics
+from mass_control.ros.messages import ns_from_time, odometry_sample, wrench_vector
+from mass_control.scenario import load_scenario
+from mass_control.series import RunSeries
+from mass_control.simulate import simulate_law
+from mass_sim.measurement import command_from_body_wrench, measurement_from_odometry
+
+KEEP_ALL = QoSProfile(depth=20000, reliability=ReliabilityPolicy.RELIABLE)
+NS = 1_000_000_000
+
+
+def series_from_messages(odometry, wrenches, trajectory):
+    """A RunSeries from recorded odometry and wrenches (matched by stamp, duplicates dropped)."""
+    odom_by_stamp = {ns_from_time(m.header.stamp): m for m in odometry}
+    wrench_by_stamp = {ns_from_time(m.header.stamp): m for m in wrenches}
+    stamps = sorted(set(odom_by_stamp) & set(wrench_by_stamp))
+    eta, eta_dot, u_earth, previous = [], [], [], None
+    for stamp in stamps:
+        position, velocity = measurement_from_odometry(
+            odometry_sample(odom_by_stamp[stamp]), previous)
+        previous = position[2]
+        eta.append(position)
+        eta_dot.append(velocity)
+        u_earth.append(command_from_body_wrench(position[2],
+                                                wrench_vector(wrench_by_stamp[stamp])))
+    t_s = np.array(stamps) / NS
+    references = [trajectory.sample(t) for t in t_s]
+    zeros = np.zeros((len(stamps), 3))
+    return stamps, RunSeries(t_s=t_s, eta=np.array(eta), eta_dot=np.array(eta_dot),
+                             eta_d=np.array([r[0] for r in references]),
+                             eta_d_dot=np.array([r[1] for r in references]),
+                             u_earth=np.array(u_earth), sliding_surface=zeros, k1=zeros,
+                             k2=zeros)
+
+
+@pytest.mark.parametrize("law", ["cst", "st_tde", "ast_tde"])
+def test_lockstep_run_equals_the_offline_simulation(nodes, domain_id, law):
+    """10 simulated seconds across three processes: same states and Eq. 32 as simulate."""
+    recorder = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL),
+                                         "wrench": (WrenchStamped, KEEP_ALL)})
+    try:
+        nodes.start("reference", "reference", "--ros-args", "-p", "use_sim_time:=true")
+        nodes.start("controller", "controller", "--ros-args", "-p", "use_sim_time:=true",
+                    "-p", f"law:={law}", "-p", "autostart:=true")
+        recorder.wait_for_publishers("wrench", 1, timeout=30)
+        nodes.start("plant", "plant", "--ros-args", "-p", "mode:=lockstep",
+                    "-p", "duration:=10.0", "-p", "wait_for_subscribers:=2")
+        assert nodes.wait("plant", timeout=240) == 0, nodes.log("plant")
+        recorder.wait_for("wrench", 10_000, timeout=10)
+    finally:
+        recorder.close()
+    scenario = load_scenario("paper")
+    stamps, ros = series_from_messages(recorder.messages["odom"], recorder.messages["wrench"],
+                                       scenario.trajectory)
+    offline = simulate_law(scenario, law, duration_s=10.0).series
+    assert stamps == [k * 1_000_000 for k in range(10_000)]
+    # Round-off only: the messages carry doubles exactly; yaw goes through a quaternion and
+    # the reference through a quintic Hermite interpolant (error ~1e-11 in acceleration).
+    assert np.abs(ros.eta - offline.eta).max() < 1e-9
+    assert np.abs(ros.eta_dot - offline.eta_dot).max() < 1e-9
+    ros_metrics, offline_metrics = run_metrics(ros), run_metrics(offline)
+    for key in ("effort_eq32", "effort_eq32_body", "mean_abs_u", "mean_abs_e"):
+        for axis, value in offline_metrics[key].items():
+            assert ros_metrics[key][axis] == pytest.approx(value, rel=1e-9), (key, axis)
+
+
+@pytest.mark.parametrize(("executable", "arguments", "named"), [
+    ("controller", ["-p", "law:=pid"], "law"),
+    ("controller", ["-p", "law:=cst", "-p", "k1:=[-1.0, 1.0, 1.0]"], "k1"),
+    ("controller", ["-p", "law:=st_tde", "-p", "Mbar:=[0.07, 0.0, 0.06]"], "Mbar"),
+    ("controller", ["-p", "law:=ast_tde", "-p", "adaptation:=magic"], "adaptation"),
+    ("plant", ["-p", "rate_hz:=0.0"], "rate_hz"),
+    ("plant", ["-p", "rate_hz:=-5.0"], "rate_hz"),
+    ("plant", ["-p", "mode:=fast"], "mode"),
+    ("reference", ["-p", "point_spacing:=0.0"], "point_spacing"),
+])
+def test_bad_parameter_exits_non_zero_naming_it(colcon_install, domain_id, executable,
+                                                arguments, named):
+    result = run_installed(colcon_install, executable, "--ros-args", *arguments,
+                           domain_id=domain_id)
+    assert result.returncode == 2, output(result)
+    assert f"{named}" in result.stderr and "error" in result.stderr, output(result)
+    assert "Traceback" not in result.stderr, output(result)
+
+
+def test_params_file_reaches_the_controller(colcon_install, domain_id, tmp_path):
+    params = tmp_path / "bad_gains.yaml"
+    params.write_text("/**:\n  ros__parameters:\n    law: st_tde\n"
+                      "    Mbar: [0.07, -0.1, 0.06]\n")
+    result = run_installed(colcon_install, "controller", "--ros-args", "--params-file",
+                           str(params), domain_id=domain_id)
+    assert result.returncode == 2, output(result)
+    assert "st_tde.Mbar[1]" in result.stderr, output(result)
