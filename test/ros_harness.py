@@ -16,6 +16,13 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
+
+from mass_control.reference import Trajectory
+from mass_control.ros.messages import ns_from_time, odometry_sample, wrench_vector
+from mass_control.series import RunSeries
+from mass_sim.measurement import command_from_body_wrench, measurement_from_odometry
+
 REPO = Path(__file__).resolve().parents[1]
 PKG = "mass_control"
 VENV_BIN = Path(sys.executable).parent  # not resolved: the venv's bin/, where colcon is
@@ -185,3 +192,28 @@ class TopicRecorder:
         """Shut the context down and join the spinning thread."""
         self.context.try_shutdown()
         self._thread.join(timeout=5)
+
+
+def series_from_messages(odometry: list, wrenches: list,
+                         trajectory: Trajectory) -> tuple[list[int], RunSeries]:
+    """A RunSeries from recorded odometry and wrenches (matched by stamp, duplicates dropped)."""
+    odom_by_stamp = {ns_from_time(m.header.stamp): m for m in odometry}
+    wrench_by_stamp = {ns_from_time(m.header.stamp): m for m in wrenches}
+    stamps = sorted(set(odom_by_stamp) & set(wrench_by_stamp))
+    eta, eta_dot, u_earth, previous = [], [], [], None
+    for stamp in stamps:
+        position, velocity = measurement_from_odometry(
+            odometry_sample(odom_by_stamp[stamp]), previous)
+        previous = position[2]
+        eta.append(position)
+        eta_dot.append(velocity)
+        u_earth.append(command_from_body_wrench(position[2],
+                                                wrench_vector(wrench_by_stamp[stamp])))
+    t_s = np.array(stamps) / 1e9
+    references = [trajectory.sample(t) for t in t_s]
+    zeros = np.zeros((len(stamps), 3))
+    return stamps, RunSeries(t_s=t_s, eta=np.array(eta), eta_dot=np.array(eta_dot),
+                             eta_d=np.array([r[0] for r in references]),
+                             eta_d_dot=np.array([r[1] for r in references]),
+                             u_earth=np.array(u_earth), sliding_surface=zeros, k1=zeros,
+                             k2=zeros)

@@ -5,41 +5,13 @@ import pytest
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from ros_harness import TopicRecorder, output, run_installed
+from ros_harness import TopicRecorder, output, run_installed, series_from_messages
 
 from mass_control.metrics import run_metrics
-from mass_control.ros.messages import ns_from_time, odometry_sample, wrench_vector
 from mass_control.scenario import load_scenario
-from mass_control.series import RunSeries
 from mass_control.simulate import simulate_law
-from mass_sim.measurement import command_from_body_wrench, measurement_from_odometry
 
 KEEP_ALL = QoSProfile(depth=20000, reliability=ReliabilityPolicy.RELIABLE)
-NS = 1_000_000_000
-
-
-def series_from_messages(odometry, wrenches, trajectory):
-    """A RunSeries from recorded odometry and wrenches (matched by stamp, duplicates dropped)."""
-    odom_by_stamp = {ns_from_time(m.header.stamp): m for m in odometry}
-    wrench_by_stamp = {ns_from_time(m.header.stamp): m for m in wrenches}
-    stamps = sorted(set(odom_by_stamp) & set(wrench_by_stamp))
-    eta, eta_dot, u_earth, previous = [], [], [], None
-    for stamp in stamps:
-        position, velocity = measurement_from_odometry(
-            odometry_sample(odom_by_stamp[stamp]), previous)
-        previous = position[2]
-        eta.append(position)
-        eta_dot.append(velocity)
-        u_earth.append(command_from_body_wrench(position[2],
-                                                wrench_vector(wrench_by_stamp[stamp])))
-    t_s = np.array(stamps) / NS
-    references = [trajectory.sample(t) for t in t_s]
-    zeros = np.zeros((len(stamps), 3))
-    return stamps, RunSeries(t_s=t_s, eta=np.array(eta), eta_dot=np.array(eta_dot),
-                             eta_d=np.array([r[0] for r in references]),
-                             eta_d_dot=np.array([r[1] for r in references]),
-                             u_earth=np.array(u_earth), sliding_surface=zeros, k1=zeros,
-                             k2=zeros)
 
 
 @pytest.mark.parametrize("law", ["cst", "st_tde", "ast_tde"])

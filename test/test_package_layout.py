@@ -134,3 +134,14 @@ def test_installed_simulate_help_runs(colcon_install):
     proc = run_installed(colcon_install, 'simulate', '--help')
     assert proc.returncode == 0, output(proc)
     assert 'usage' in (proc.stdout + proc.stderr).lower(), output(proc)
+
+
+@pytest.mark.parametrize('name', ['plant', 'controller', 'reference', 'simulate'])
+def test_install_has_node_executables(colcon_install, name):
+    exe = colcon_install / PKG / 'lib' / PKG / name
+    assert exe.is_file() and os.access(exe, os.X_OK), f'{exe} missing or not executable'
+
+
+def test_install_has_the_launch_file(colcon_install):
+    installed = colcon_install / PKG / 'share' / PKG / 'launch' / 'sil.launch.py'
+    assert installed.read_bytes() == (REPO / 'launch' / 'sil.launch.py').read_bytes()

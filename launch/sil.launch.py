@@ -1,0 +1,44 @@
+"""SIL on a real ROS 2 Jazzy install: plant + reference + controller for one law.
+
+    ros2 launch mass_control sil.launch.py law:=ast_tde mode:=lockstep duration:=100.0
+
+In lockstep every node runs on the plant's /clock (use_sim_time); the controller loads the
+law's Table 1 gains from share/mass_control/config/laws/<law>.yaml and activates itself
+(autostart). Keep the traffic on this host: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a
+ROS_DOMAIN_ID of the run's own.
+"""
+
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.substitutions import LaunchConfiguration, PathJoinSubstitution, PythonExpression
+from launch_ros.actions import Node
+from launch_ros.substitutions import FindPackageShare
+
+
+def generate_launch_description():
+    """Three nodes; law, mode, duration and scenario as launch arguments."""
+    law = LaunchConfiguration("law")
+    mode = LaunchConfiguration("mode")
+    duration = LaunchConfiguration("duration")
+    scenario = LaunchConfiguration("scenario")
+    use_sim_time = PythonExpression(["'", mode, "' == 'lockstep'"])
+    gains = PathJoinSubstitution([FindPackageShare("mass_control"), "config", "laws",
+                                  [law, ".yaml"]])
+    return LaunchDescription([
+        DeclareLaunchArgument("law", default_value="ast_tde",
+                              description="cst, st_tde or ast_tde"),
+        DeclareLaunchArgument("mode", default_value="lockstep",
+                              description="lockstep or realtime"),
+        DeclareLaunchArgument("duration", default_value="100.0",
+                              description="simulated seconds; 0 runs until stopped"),
+        DeclareLaunchArgument("scenario", default_value="paper",
+                              description="scenario preset (config/scenarios)"),
+        Node(package="mass_control", executable="plant", name="plant", output="screen",
+             parameters=[{"mode": mode, "duration": duration, "scenario": scenario}]),
+        Node(package="mass_control", executable="reference", name="reference",
+             output="screen", parameters=[{"use_sim_time": use_sim_time}]),
+        Node(package="mass_control", executable="controller", name="controller",
+             output="screen",
+             parameters=[gains, {"law": law, "autostart": True,
+                                 "use_sim_time": use_sim_time}]),
+    ])
