@@ -14,6 +14,7 @@ All physics is in :class:`mass_sim.plant.Plant`; this file only wires it to topi
 
 from __future__ import annotations
 
+import json
 import os
 import sys
 import time
@@ -99,6 +100,8 @@ class PlantNode(Node):
         self.inbox: list[WrenchStamped] = []
         self.counters = {"steps": 0, "same_step": 0, "late": 0, "missed": 0,
                          "lockstep_timeouts": 0}
+        self.lateness_ns: list[int] = []  # realtime: wake-up after each absolute deadline
+        self._wall_started = time.monotonic()
         self._odometry = Odometry()
         self._odometry.header.frame_id = self.params["frame_id"]
         self._odometry.child_frame_id = self.params["child_frame_id"]
@@ -243,6 +246,7 @@ class PlantNode(Node):
             stamp_ns = start_ns + step * self.dt_ns
             self.publish_sample(step, stamp_ns)
             lateness = self._sleep_until(started + (step + 1) * self.dt_ns)
+            self.lateness_ns.append(lateness)
             if lateness > self.dt_ns:
                 self.counters["missed"] += 1
             elif lateness > self.dt_ns // 10:
@@ -283,11 +287,30 @@ class PlantNode(Node):
                                    "with the default scheduler")
 
 
+    def summary(self) -> dict:
+        """Counters of the whole run, period error percentiles [us] and the step rate."""
+        wall_s = time.monotonic() - self._wall_started
+        steps = self.counters["steps"]
+        summary = {"mode": self.params["mode"], **self.counters,
+                   "same_step_fraction": self.counters["same_step"] / max(steps, 1),
+                   "non_finite_wrenches": self.hold.rejected_non_finite,
+                   "wrench_timeouts": self.hold.timeouts, "wall_s": wall_s,
+                   "steps_per_wall_s": steps / wall_s if wall_s > 0 else 0.0}
+        if self.lateness_ns:
+            ordered = sorted(self.lateness_ns)
+            summary["period_error_us"] = {
+                "p50": ordered[len(ordered) // 2] / 1e3,
+                "p99": ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))] / 1e3,
+                "max": ordered[-1] / 1e3}
+        return summary
+
+
 def spin_plant(node: PlantNode) -> int:
-    """Run the loop of the configured mode."""
-    if node.params["mode"] == "lockstep":
-        return node.run_lockstep()
-    return node.run_realtime()
+    """Run the loop of the configured mode; log the run's summary as one JSON line."""
+    run = node.run_lockstep if node.params["mode"] == "lockstep" else node.run_realtime
+    code = run()
+    node.get_logger().info("summary " + json.dumps(node.summary()))
+    return code
 
 
 def main() -> int:
