@@ -1,0 +1,25 @@
+"""The documentation names what the code declares (so neither drifts from the other)."""
+
+from ros_harness import REPO
+
+from mass_control.controller_node import common_parameters, law_parameter_specs
+from mass_control.laws import LAW_NAMES
+from mass_control.reference_node import REFERENCE_PARAMETERS
+from mass_sim.plant_node import plant_parameters
+
+
+def test_every_node_parameter_is_documented():
+    page = (REPO / "docs" / "nodes.md").read_text()
+    names = {"scenario", "law"} | {spec.name for spec in plant_parameters(1000.0)}
+    names |= {spec.name for spec in common_parameters()}
+    names |= {spec.name for spec in REFERENCE_PARAMETERS}
+    for law in LAW_NAMES:
+        names |= {spec.name for spec in law_parameter_specs(law)}
+    missing = sorted(name for name in names if f"`{name}`" not in page)
+    assert not missing, f"docs/nodes.md does not mention {missing}"
+
+
+def test_readme_starts_with_the_two_commands():
+    lines = (REPO / "README.md").read_text().splitlines()
+    block = lines[lines.index("```bash") + 1: lines.index("```")]
+    assert [line.split("#")[0].strip() for line in block] == ["make demo", "make test"]
