@@ -11,25 +11,24 @@ the node is active; ``autostart:=true`` configures and activates it at start-up.
 from __future__ import annotations
 
 import sys
+import time
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
+from rclpy.signals import SignalHandlerGuardCondition
+from rclpy.subscription import Subscription
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from mass_control.laws import LAW_NAMES, ControlLaw, make_law
 from mass_control.reference_horizon import ReferenceHorizon
+from mass_control.ros.cdr import StampedEncoder, decode_odometry, encode_vector3, encode_wrench
 from mass_control.ros.diagnostics import OK, WARN, diagnostic_array
-from mass_control.ros.messages import (
-    fill_vector3,
-    fill_wrench,
-    ns_from_time,
-    odometry_sample,
-    reference_points,
-)
+from mass_control.ros.messages import reference_points
 from mass_control.ros.node_main import run_node
 from mass_control.ros.parameters import ParameterSpec, declare_parameters
 from mass_control.ros.qos import CONTROL_QOS, REFERENCE_QOS
@@ -38,6 +37,8 @@ from mass_sim.config_files import config_file
 from mass_sim.measurement import body_wrench_from_command, measurement_from_odometry
 from mass_sim.model import CORIOLIS_FORMS, ShipModel
 from mass_sim.vessel import VesselParameters
+
+SERVICE_PERIOD_S = 0.02  # lifecycle/parameter services, timers and the reference: 50 Hz
 
 
 def common_parameters() -> list[ParameterSpec]:
@@ -83,15 +84,12 @@ class ControllerNode(LifecycleNode):
         self.horizon: ReferenceHorizon | None = None
         self.previous_yaw: float | None = None
         self.counters = {"odometry": 0, "commands": 0, "no_reference": 0, "wrong_frame": 0,
-                         "bad_reference": 0, "stale_stamp": 0}
-        self._messages = {"wrench": WrenchStamped(), "s": Vector3Stamped(),
-                          "k1": Vector3Stamped(), "k2": Vector3Stamped(),
-                          "tde": Vector3Stamped()}
-        self._messages["wrench"].header.frame_id = self.params["child_frame_id"]
-        for key in ("s", "k1", "k2", "tde"):
-            self._messages[key].header.frame_id = self.params["frame_id"]
+                         "bad_message": 0, "bad_reference": 0, "stale_stamp": 0}
+        self._wrench_encoder = StampedEncoder(self.params["child_frame_id"], 6)
+        self._vector_encoder = StampedEncoder(self.params["frame_id"], 3)
         self._outputs: dict[str, Any] = {}
         self._inputs: list[Any] = []
+        self.odometry_subscription: Subscription | None = None
         self._report_timer = None
         if self.params["autostart"]:
             self.trigger_configure()
@@ -109,11 +107,10 @@ class ControllerNode(LifecycleNode):
         self._outputs = {key: self.create_lifecycle_publisher(kind, topic, CONTROL_QOS)
                             for key, (topic, kind) in topics.items()}
         self._diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self._inputs = [
-            self.create_subscription(Odometry, "odom", self.on_odometry, CONTROL_QOS),
-            self.create_subscription(MultiDOFJointTrajectory, "reference", self.on_reference,
-                                     REFERENCE_QOS),
-        ]
+        self.odometry_subscription = self.create_subscription(
+            Odometry, "odom", self.on_odometry, CONTROL_QOS, raw=True)
+        self._inputs = [self.odometry_subscription, self.create_subscription(
+            MultiDOFJointTrajectory, "reference", self.on_reference, REFERENCE_QOS)]
         self._report_timer = self.create_timer(1.0, self.report)
         return TransitionCallbackReturn.SUCCESS
 
@@ -136,6 +133,7 @@ class ControllerNode(LifecycleNode):
         if self._report_timer is not None:
             self.destroy_timer(self._report_timer)
         self._outputs, self._inputs, self._report_timer = {}, [], None
+        self.odometry_subscription = None
         return TransitionCallbackReturn.SUCCESS
 
     # --- data --------------------------------------------------------------------------
@@ -150,17 +148,23 @@ class ControllerNode(LifecycleNode):
         except ValueError:
             self.counters["bad_reference"] += 1
 
-    def on_odometry(self, message: Odometry) -> None:
-        """One law step: measurement, reference at the same stamp, command, publish."""
+    def on_odometry(self, data: bytes) -> None:
+        """One law step: measurement, reference at the same stamp, command, publish.
+
+        ``data`` is the serialized Odometry (raw subscription, decoded by mass_control.ros.cdr).
+        """
         self.counters["odometry"] += 1
         if not self._outputs["wrench"].is_activated:
             return
-        if (message.header.frame_id != self.params["frame_id"]
-                or message.child_frame_id != self.params["child_frame_id"]):
+        try:
+            stamp_ns, frame_id, child_frame_id, sample = decode_odometry(data)
+        except ValueError:
+            self.counters["bad_message"] += 1
+            return
+        if frame_id != self.params["frame_id"] or child_frame_id != self.params["child_frame_id"]:
             self.counters["wrong_frame"] += 1
             return
-        stamp_ns = ns_from_time(message.header.stamp)
-        eta, eta_dot = measurement_from_odometry(odometry_sample(message), self.previous_yaw)
+        eta, eta_dot = measurement_from_odometry(sample, self.previous_yaw)
         reference = None if self.horizon is None else self.horizon.sample(stamp_ns, eta[2])
         if reference is None:
             self.counters["no_reference"] += 1
@@ -172,15 +176,14 @@ class ControllerNode(LifecycleNode):
             return
         self.previous_yaw = eta[2]
         tau = body_wrench_from_command(eta[2], u_earth)
-        publishers, messages = self._outputs, self._messages
-        publishers["wrench"].publish(fill_wrench(messages["wrench"], stamp_ns, tau))
+        publishers, vector = self._outputs, self._vector_encoder
+        publishers["wrench"].publish(encode_wrench(self._wrench_encoder, stamp_ns, tau))
         k1, k2 = self.law.gains
-        publishers["s"].publish(fill_vector3(messages["s"], stamp_ns, self.law.sliding_surface))
-        publishers["k1"].publish(fill_vector3(messages["k1"], stamp_ns, k1))
-        publishers["k2"].publish(fill_vector3(messages["k2"], stamp_ns, k2))
+        publishers["s"].publish(encode_vector3(vector, stamp_ns, self.law.sliding_surface))
+        publishers["k1"].publish(encode_vector3(vector, stamp_ns, k1))
+        publishers["k2"].publish(encode_vector3(vector, stamp_ns, k2))
         if "tde" in publishers:
-            publishers["tde"].publish(fill_vector3(messages["tde"], stamp_ns,
-                                                   self.law.tde_estimate))
+            publishers["tde"].publish(encode_vector3(vector, stamp_ns, self.law.tde_estimate))
         self.counters["commands"] += 1
 
     def report(self) -> None:
@@ -195,10 +198,36 @@ class ControllerNode(LifecycleNode):
 
 
 def spin_controller(node: ControllerNode) -> None:
-    """SingleThreadedExecutor (rclpy's EventsExecutor delivered no message here: docs/nodes.md)."""
+    """Own loop: wait on the odometry subscription alone, serve everything else at ~50 Hz.
+
+    rclpy's executors rebuild a wait set of every service, timer and QoS event of the
+    lifecycle node on each spin (about 0.85 ms here, measured with cProfile), which caps the
+    loop near 1 kHz; the EventsExecutor delivered no message at all here (docs/nodes.md).
+    """
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
-    executor.spin()
+    wait_set = _rclpy.WaitSet(1, 1, 0, 0, 0, 0, node.context.handle)
+    interrupt = SignalHandlerGuardCondition(node.context)
+    next_service_ns = 0
+    while node.context.ok():
+        odometry = node.odometry_subscription
+        if odometry is None:
+            executor.spin_once(timeout_sec=SERVICE_PERIOD_S)
+            continue
+        wait_set.clear_entities()
+        wait_set.add_subscription(odometry.handle)
+        wait_set.add_guard_condition(interrupt.handle)
+        wait_set.wait(round(SERVICE_PERIOD_S * 1e9))
+        while node.context.ok():
+            with odometry.handle:
+                taken = odometry.handle.take_message(odometry.msg_type, True)
+            if taken is None:
+                break
+            node.on_odometry(taken[0])
+        now_ns = time.monotonic_ns()
+        if now_ns >= next_service_ns:
+            executor.spin_once(timeout_sec=0.0)
+            next_service_ns = now_ns + round(SERVICE_PERIOD_S * 1e9)
 
 
 def main() -> int:

@@ -28,14 +28,14 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerGuardCondition
 from rosgraph_msgs.msg import Clock
 
-from mass_control.ros.diagnostics import ERROR, OK, WARN, diagnostic_array
-from mass_control.ros.messages import (
-    fill_odometry,
-    fill_wrench,
-    ns_from_time,
-    time_from_ns,
-    wrench_vector,
+from mass_control.ros.cdr import (
+    OdometryEncoder,
+    StampedEncoder,
+    decode_wrench,
+    encode_clock,
+    encode_wrench,
 )
+from mass_control.ros.diagnostics import ERROR, OK, WARN, diagnostic_array
 from mass_control.ros.node_main import run_node
 from mass_control.ros.parameters import ParameterSpec, declare_parameters
 from mass_control.ros.qos import CLOCK_QOS, CONTROL_QOS
@@ -97,16 +97,13 @@ class PlantNode(Node):
         self.plant = scenario.build_plant()
         self.state = scenario.initial_state
         self.hold = CommandHold(round(self.params["wrench_timeout"] * NANOSECONDS))
-        self.inbox: list[WrenchStamped] = []
+        self.inbox: list[bytes] = []
         self.counters = {"steps": 0, "same_step": 0, "late": 0, "missed": 0,
-                         "lockstep_timeouts": 0}
+                         "lockstep_timeouts": 0, "bad_messages": 0}
         self.lateness_ns: list[int] = []  # realtime: wake-up after each absolute deadline
         self._wall_started = time.monotonic()
-        self._odometry = Odometry()
-        self._odometry.header.frame_id = self.params["frame_id"]
-        self._odometry.child_frame_id = self.params["child_frame_id"]
-        self._disturbance = WrenchStamped()
-        self._disturbance.header.frame_id = self.params["frame_id"]
+        self._odometry = OdometryEncoder(self.params["frame_id"], self.params["child_frame_id"])
+        self._disturbance = StampedEncoder(self.params["frame_id"], 6)
         self.odom_publisher = self.create_publisher(Odometry, "odom", CONTROL_QOS)
         self.disturbance_publisher = self.create_publisher(WrenchStamped, "plant/disturbance",
                                                            CONTROL_QOS)
@@ -114,7 +111,7 @@ class PlantNode(Node):
         self.clock_publisher = (self.create_publisher(Clock, "/clock", CLOCK_QOS)
                                 if self.params["mode"] == "lockstep" else None)
         self.wrench_subscription = self.create_subscription(
-            WrenchStamped, "wrench", self.inbox.append, CONTROL_QOS)
+            WrenchStamped, "wrench", self.inbox.append, CONTROL_QOS, raw=True)
         self._wait_set = _rclpy.WaitSet(1, 1, 0, 0, 0, 0, self.context.handle)
         self._sigint = SignalHandlerGuardCondition(self.context)
         self.executor_for_services = rclpy.executors.SingleThreadedExecutor(context=self.context)
@@ -125,25 +122,29 @@ class PlantNode(Node):
     def publish_sample(self, step: int, stamp_ns: int) -> None:
         """Odometry (and /clock in lockstep) of the current state at ``stamp_ns``."""
         if self.clock_publisher is not None:
-            self.clock_publisher.publish(Clock(clock=time_from_ns(stamp_ns)))
-        self.odom_publisher.publish(fill_odometry(self._odometry, stamp_ns,
-                                                  odometry_from_state(self.state)))
-        t_s = step * self.dt_s
+            self.clock_publisher.publish(encode_clock(stamp_ns))
+        self.odom_publisher.publish(self._odometry.encode(stamp_ns,
+                                                          odometry_from_state(self.state)))
         state = self.state
-        disturbance = self.plant.disturbance.force_earth(t_s, state[2], state[3:])
-        self.disturbance_publisher.publish(fill_wrench(self._disturbance, stamp_ns, disturbance))
+        disturbance = self.plant.disturbance.force_earth(step * self.dt_s, state[2], state[3:])
+        self.disturbance_publisher.publish(encode_wrench(self._disturbance, stamp_ns,
+                                                         disturbance))
 
     def take_wrenches(self, now_ns: int) -> None:
-        """Move every waiting wrench into the hold (newest last)."""
+        """Move every waiting wrench into the hold (newest last); count malformed ones."""
         while True:
             with self.wrench_subscription.handle:
-                taken = self.wrench_subscription.handle.take_message(
-                    WrenchStamped, self.wrench_subscription.raw)
+                taken = self.wrench_subscription.handle.take_message(WrenchStamped, True)
             if taken is None:
                 break
             self.inbox.append(taken[0])
-        for message in self.inbox:
-            self.hold.offer(ns_from_time(message.header.stamp), wrench_vector(message), now_ns)
+        for data in self.inbox:
+            try:
+                stamp_ns, _, tau_body = decode_wrench(data)
+            except ValueError:
+                self.counters["bad_messages"] += 1
+                continue
+            self.hold.offer(stamp_ns, tau_body, now_ns)
         self.inbox.clear()
 
     def integrate(self, step: int, stamp_ns: int) -> None:
@@ -172,7 +173,8 @@ class PlantNode(Node):
     def report(self, stamp_ns: int) -> None:
         """Publish /diagnostics and serve parameter services (about once a second)."""
         hold, counters = self.hold, self.counters
-        faults = counters["lockstep_timeouts"] + hold.rejected_non_finite + hold.timeouts
+        faults = (counters["lockstep_timeouts"] + counters["bad_messages"]
+                  + hold.rejected_non_finite + hold.timeouts)
         level = OK if faults == 0 else (WARN if counters["lockstep_timeouts"] == 0 else ERROR)
         message = "running" if faults == 0 else "faults counted (see values)"
         values = {"mode": self.params["mode"], **counters,

@@ -1,0 +1,92 @@
+"""The hand-written CDR against rclpy's own serialization.
+
+rclpy leaves its alignment padding uninitialised, so encoded messages are compared by length
+and by what rclpy deserializes from them, not byte for byte.
+"""
+
+import math
+
+import pytest
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Vector3Stamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.serialization import deserialize_message, serialize_message
+from rosgraph_msgs.msg import Clock
+
+from mass_control.ros.cdr import (
+    OdometryEncoder,
+    StampedEncoder,
+    decode_odometry,
+    decode_wrench,
+    encode_clock,
+    encode_vector3,
+    encode_wrench,
+)
+from mass_control.ros.messages import fill_odometry, fill_vector3, fill_wrench
+from mass_sim.measurement import OdometrySample
+
+SAMPLE = OdometrySample(12.5, -3.25, 0.0, 0.0, math.sin(0.4), math.cos(0.4), 1.2, -0.3, 0.05)
+
+
+@pytest.mark.parametrize("frames", [("world_ned", "base_link_frd"), ("", "b"),
+                                    ("odom", "a_much_longer_child_frame_name_x")])
+def test_decode_odometry_reads_what_rclpy_serializes(frames):
+    message = Odometry()
+    message.header.frame_id, message.child_frame_id = frames
+    message.pose.covariance[5] = 7.0  # covariances must be skipped, not read
+    fill_odometry(message, 1_234_567_891_011, SAMPLE)
+    stamp, frame_id, child, sample = decode_odometry(serialize_message(message))
+    assert (stamp, frame_id, child) == (1_234_567_891_011, *frames)
+    assert sample == SAMPLE
+
+
+@pytest.mark.parametrize("frame", ["base_link_frd", "", "abc", "abcd", "world_ned_long"])
+def test_encoded_wrench_is_what_rclpy_reads(frame):
+    expected = WrenchStamped()
+    expected.header.frame_id = frame
+    fill_wrench(expected, 98_000_000_001, (1.5, -2.25, 0.125))
+    encoded = encode_wrench(StampedEncoder(frame, 6), 98_000_000_001, (1.5, -2.25, 0.125))
+    assert len(encoded) == len(serialize_message(expected))
+    assert deserialize_message(encoded, WrenchStamped) == expected
+
+
+def test_encoded_vector3_is_what_rclpy_reads():
+    expected = Vector3Stamped()
+    expected.header.frame_id = "world_ned"
+    fill_vector3(expected, 5, (0.1, 0.2, -0.3))
+    encoded = encode_vector3(StampedEncoder("world_ned", 3), 5, (0.1, 0.2, -0.3))
+    assert len(encoded) == len(serialize_message(expected))
+    assert deserialize_message(encoded, Vector3Stamped) == expected
+
+
+def test_truncated_or_foreign_odometry_is_a_value_error():
+    message = Odometry()
+    message.header.frame_id = "world_ned"
+    data = serialize_message(message)
+    with pytest.raises(ValueError, match="truncated"):
+        decode_odometry(data[:100])
+    with pytest.raises(ValueError, match="little-endian"):
+        decode_odometry(b"\x00\x00\x00\x00" + data[4:])
+
+
+@pytest.mark.parametrize("frames", [("world_ned", "base_link_frd"), ("", ""), ("a", "bc")])
+def test_encoded_odometry_is_what_rclpy_reads(frames):
+    expected = Odometry()
+    expected.header.frame_id, expected.child_frame_id = frames
+    fill_odometry(expected, 3_000_000_007, SAMPLE)
+    encoded = OdometryEncoder(*frames).encode(3_000_000_007, SAMPLE)
+    assert len(encoded) == len(serialize_message(expected))
+    assert deserialize_message(encoded, Odometry) == expected
+
+
+def test_decode_wrench_reads_what_rclpy_serializes():
+    message = WrenchStamped()
+    message.header.frame_id = "base_link_frd"
+    fill_wrench(message, 42_000_000_123, (3.0, -4.0, 0.5))
+    assert decode_wrench(serialize_message(message)) == (42_000_000_123, "base_link_frd",
+                                                         (3.0, -4.0, 0.5))
+
+
+def test_encoded_clock_is_what_rclpy_reads():
+    assert deserialize_message(encode_clock(12_345_678_901), Clock).clock == Time(
+        sec=12, nanosec=345_678_901)
