@@ -48,9 +48,14 @@ NANOSECONDS = 1_000_000_000
 MODES = ("realtime", "lockstep")
 
 
-def plant_parameters(default_rate_hz: float) -> list[ParameterSpec]:
-    """The plant's parameters; the rate's default comes from the scenario's dt."""
+def plant_parameters(default_rate_hz: float, initial_state: tuple[float, ...] = (0.0,) * 6,
+                     ) -> list[ParameterSpec]:
+    """The plant's parameters; rate and initial state default to the scenario's."""
     return [
+        ParameterSpec("initial_eta", list(initial_state[:3]), "initial pose x [m], y [m], "
+                      "psi [rad] in the earth frame", kind="float3"),
+        ParameterSpec("initial_eta_dot", list(initial_state[3:]), "initial earth-frame "
+                      "velocity [m/s, m/s, rad/s]", kind="float3"),
         ParameterSpec("mode", "lockstep", "realtime: wall-clock loop; lockstep: wait for the "
                       "wrench of every step and publish /clock", kind="str", choices=MODES),
         ParameterSpec("rate_hz", default_rate_hz, "integration and odometry rate [Hz]",
@@ -91,11 +96,12 @@ class PlantNode(Node):
         scenario = plant_scenario_from_mapping(
             load_yaml_mapping(config_file("scenarios", scenario_name)).get("plant", {}),
             f"{scenario_name}.plant")
-        self.params = declare_parameters(self, plant_parameters(1.0 / scenario.dt_s))
+        self.params = declare_parameters(self, plant_parameters(1.0 / scenario.dt_s,
+                                                                scenario.initial_state))
         self.dt_ns = round(NANOSECONDS / self.params["rate_hz"])
         self.dt_s = self.dt_ns / NANOSECONDS
         self.plant = scenario.build_plant()
-        self.state = scenario.initial_state
+        self.state = self.params["initial_eta"] + self.params["initial_eta_dot"]
         self.hold = CommandHold(round(self.params["wrench_timeout"] * NANOSECONDS))
         self.inbox: list[bytes] = []
         self.counters = {"steps": 0, "same_step": 0, "late": 0, "missed": 0,

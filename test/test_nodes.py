@@ -53,6 +53,7 @@ def test_lockstep_run_equals_the_offline_simulation(nodes, domain_id, law):
     ("plant", ["-p", "rate_hz:=0.0"], "rate_hz"),
     ("plant", ["-p", "rate_hz:=-5.0"], "rate_hz"),
     ("plant", ["-p", "mode:=fast"], "mode"),
+    ("plant", ["-p", "initial_eta:=[1.0, 2.0]"], "initial_eta"),
     ("reference", ["-p", "point_spacing:=0.0"], "point_spacing"),
 ])
 def test_bad_parameter_exits_non_zero_naming_it(colcon_install, domain_id, executable,

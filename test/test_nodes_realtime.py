@@ -4,12 +4,16 @@ Only functional facts are asserted (the loop closes, commands arrive, the ship c
 rates and latencies are the benchmark's business (bench/, docs/performance.md).
 """
 
+import math
 import time
 
 import numpy as np
+import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
+from rcl_interfaces.srv import SetParameters
+from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from ros_harness import TopicRecorder, series_from_messages
 
@@ -85,3 +89,38 @@ def test_only_an_active_controller_commands_and_the_plant_then_times_out(nodes, 
         assert status is not None and int(status["wrench_timeouts"]) == 1, status
     finally:
         recorder.close()
+
+
+def test_live_parameter_changes_are_refused(nodes, domain_id):
+    recorder = TopicRecorder(domain_id, {})
+    try:
+        nodes.start("controller", "controller", "--ros-args", "-p", "law:=st_tde")
+        client = recorder.node.create_client(SetParameters, "/controller/set_parameters")
+        assert client.wait_for_service(timeout_sec=30)
+        request = SetParameters.Request(parameters=[
+            Parameter("law", Parameter.Type.STRING, "cst").to_parameter_msg()])
+        future = client.call_async(request)
+        end = time.monotonic() + 10
+        while not future.done() and time.monotonic() < end:
+            time.sleep(0.05)
+        [result] = future.result().results
+        assert not result.successful
+        assert "read-only" in result.reason
+    finally:
+        recorder.close()
+
+
+def test_initial_state_parameter_sets_the_first_odometry(nodes, domain_id):
+    recorder = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL)})
+    try:
+        nodes.start("plant", "plant", "--ros-args", "-p", "mode:=realtime",
+                    "-p", "initial_eta:=[5.0, -2.0, 0.5]", "-p", "duration:=0")
+        first = recorder.wait_for("odom", 1, timeout=30)[0]
+    finally:
+        recorder.close()
+    pose = first.pose.pose
+    # The recorder may join a few steps late; without a command the ship drifts only by the
+    # Eq. 29 disturbance, micrometres in the first second.
+    assert (pose.position.x, pose.position.y) == pytest.approx((5.0, -2.0), abs=1e-3)
+    assert 2.0 * math.atan2(pose.orientation.z, pose.orientation.w) == pytest.approx(0.5,
+                                                                                    abs=1e-3)

@@ -4,25 +4,24 @@ Each node lists :class:`ParameterSpec` entries; :func:`declare_parameters` decla
 with a descriptor (description, read-only flag, range where one applies) and validates the
 values it got from the command line or a ``--params-file``. A bad value raises
 ConfigurationError naming the node, the parameter, the value and what is allowed; the node's
-``main`` turns that into a message and exit code 2. :func:`refuse_invalid_changes` applies
-the same checks to live changes of the parameters that are not read-only.
+``main`` turns that into a message and exit code 2. Every parameter here is read-only, so
+rclpy itself refuses any live change.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.exceptions import (
     InvalidParameterTypeException,
     InvalidParameterValueException,
     ParameterException,
 )
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 
 from mass_sim.validation import ConfigurationError, finite_float, finite_vector, one_of
 
@@ -39,14 +38,13 @@ class ParameterSpec:
     default: Any
     description: str
     kind: str = "float"
-    read_only: bool = True
     minimum: float | None = None
     strictly_positive: bool = False
     choices: Sequence[str] = field(default_factory=tuple)
 
     def descriptor(self) -> ParameterDescriptor:
         """The ROS descriptor: description, read-only, numeric range where one applies."""
-        descriptor = ParameterDescriptor(description=self.description, read_only=self.read_only)
+        descriptor = ParameterDescriptor(description=self.description, read_only=True)
         if self.choices:
             descriptor.additional_constraints = f"one of {list(self.choices)}"
         if self.kind in ("float", "float3"):
@@ -96,26 +94,3 @@ def declare_parameters(node: Node, specs: Sequence[ParameterSpec]) -> dict[str, 
                 f"parameter '{node.get_name()}.{spec.name}': {error}") from None
         values[spec.name] = spec.validate(parameter.value, node.get_name())
     return values
-
-
-def refuse_invalid_changes(node: Node, specs: Sequence[ParameterSpec],
-                           on_change: Callable[[str, Any], None] | None = None) -> None:
-    """Refuse live changes that fail validation; pass accepted ones to ``on_change``."""
-    by_name = {spec.name: spec for spec in specs}
-
-    def check(parameters: list[Parameter]) -> SetParametersResult:
-        accepted = []
-        for parameter in parameters:
-            spec = by_name.get(parameter.name)
-            if spec is None:
-                continue
-            try:
-                accepted.append((spec.name, spec.validate(parameter.value, node.get_name())))
-            except ConfigurationError as error:
-                return SetParametersResult(successful=False, reason=str(error))
-        if on_change is not None:
-            for name, value in accepted:
-                on_change(name, value)
-        return SetParametersResult(successful=True)
-
-    node.add_on_set_parameters_callback(check)
