@@ -417,6 +417,25 @@ def wait_for_plant(processes: Processes, sampler: CpuSampler, monitor: Monitor,
     return plant.proc.returncode
 
 
+def finish(processes: Processes, monitor: Monitor) -> None:
+    """Let the last messages arrive, then stop every process and the monitor."""
+    time.sleep(SETTLE_S)
+    try:
+        processes.stop(["controller", "reference"])
+        processes.stop_all()
+    finally:
+        monitor.close()
+
+
+def checked_summary(processes: Processes, code: int | None, mode: str) -> dict[str, Any]:
+    """The plant's JSON summary, or RuntimeError with the end of its log."""
+    plant_log = processes.log("plant")
+    summary = plant_summary(plant_log)
+    if code != 0 or summary is None:
+        raise RuntimeError(f"{mode} plant failed ({code}):\n{tail(plant_log)}")
+    return summary
+
+
 def realtime_run(args: argparse.Namespace, log_dir: Path) -> dict[str, Any]:
     """Reference, controller and a realtime plant from T0 = now + 5 s, plus the monitor."""
     load = os.getloadavg()
@@ -444,17 +463,9 @@ def realtime_run(args: argparse.Namespace, log_dir: Path) -> dict[str, Any]:
                 probes["scheduler"] = scheduler_name(plant_pid)
 
         code = wait_for_plant(processes, sampler, monitor, probe)
-        time.sleep(SETTLE_S)
-        processes.stop(["controller", "reference"])
     finally:
-        try:
-            processes.stop_all()
-        finally:
-            monitor.close()
-    plant_log = processes.log("plant")
-    summary = plant_summary(plant_log)
-    if code != 0 or summary is None:
-        raise RuntimeError(f"realtime plant failed ({code}):\n{tail(plant_log)}")
+        finish(processes, monitor)
+    summary = checked_summary(processes, code, "realtime")
 
     steps = summary["steps"]
     publishers = probes.get("publishers", {})
@@ -467,7 +478,7 @@ def realtime_run(args: argparse.Namespace, log_dir: Path) -> dict[str, Any]:
     span_s = (stamps[-1] - stamps[0]) / NANOSECONDS if len(stamps) > 1 else 0.0
     first_rx = min(e[1] for e in odom) if odom else 0
     last_rx = max(e[1] for e in odom) if odom else 0
-    fifo_refused = [line for line in plant_log.splitlines()
+    fifo_refused = [line for line in processes.log("plant").splitlines()
                     if "SCHED_FIFO" in line and "not granted" in line]
     return {
         "domain_id": domain, "t0": t0, "load_average_before": list(load),
@@ -508,17 +519,9 @@ def lockstep_run(args: argparse.Namespace, log_dir: Path) -> dict[str, Any]:
                         "-p", "wait_for_subscribers:=2")
         sampler = CpuSampler({label: c.proc.pid for label, c in processes.children.items()})
         code = wait_for_plant(processes, sampler, monitor)
-        time.sleep(SETTLE_S)
-        processes.stop(["controller", "reference"])
     finally:
-        try:
-            processes.stop_all()
-        finally:
-            monitor.close()
-    plant_log = processes.log("plant")
-    summary = plant_summary(plant_log)
-    if code != 0 or summary is None:
-        raise RuntimeError(f"lockstep plant failed ({code}):\n{tail(plant_log)}")
+        finish(processes, monitor)
+    summary = checked_summary(processes, code, "lockstep")
 
     steps = summary["steps"]
     odom = monitor.received["odom"]

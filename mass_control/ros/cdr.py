@@ -38,17 +38,23 @@ def _read_string(body: memoryview, offset: int) -> tuple[str, int]:
     return bytes(body[start:start + length - 1]).decode("utf-8"), start + length
 
 
+def _header(data: bytes) -> tuple[memoryview, int, str, int]:
+    """(payload, stamp [ns], frame_id, offset after it) of a message starting with a Header."""
+    if data[:4] != ENCAPSULATION_LE:
+        raise ValueError("not little-endian CDR")
+    body = memoryview(data)[4:]
+    seconds, nanoseconds = _STAMP.unpack_from(body, 0)
+    frame_id, offset = _read_string(body, 8)
+    return body, seconds * NANOSECONDS + nanoseconds, frame_id, offset
+
+
 def decode_odometry(data: bytes) -> tuple[int, str, str, OdometrySample]:
     """(stamp [ns], frame_id, child_frame_id, planar fields) of a serialized Odometry.
 
     Raises ValueError for anything that is not a little-endian CDR Odometry.
     """
-    if data[:4] != ENCAPSULATION_LE:
-        raise ValueError("not little-endian CDR")
-    body = memoryview(data)[4:]
     try:
-        seconds, nanoseconds = _STAMP.unpack_from(body, 0)
-        frame_id, offset = _read_string(body, 8)
+        body, stamp_ns, frame_id, offset = _header(data)
         child_frame_id, offset = _read_string(body, offset)
         offset = _align(offset, 8)
         x, y, _, qx, qy, qz, qw = _POSE.unpack_from(body, offset)
@@ -56,8 +62,7 @@ def decode_odometry(data: bytes) -> tuple[int, str, str, OdometrySample]:
         u, v, _, _, _, r = _TWIST.unpack_from(body, offset)
     except struct.error as error:
         raise ValueError(f"truncated Odometry: {error}") from None
-    return (seconds * NANOSECONDS + nanoseconds, frame_id, child_frame_id,
-            OdometrySample(x, y, qx, qy, qz, qw, u, v, r))
+    return stamp_ns, frame_id, child_frame_id, OdometrySample(x, y, qx, qy, qz, qw, u, v, r)
 
 
 class StampedEncoder:
@@ -98,16 +103,12 @@ _ZERO_COVARIANCE = bytes(_COVARIANCE_BYTES)
 
 def decode_wrench(data: bytes) -> tuple[int, str, Vec3]:
     """(stamp [ns], frame_id, (force.x, force.y, torque.z)) of a serialized WrenchStamped."""
-    if data[:4] != ENCAPSULATION_LE:
-        raise ValueError("not little-endian CDR")
-    body = memoryview(data)[4:]
     try:
-        seconds, nanoseconds = _STAMP.unpack_from(body, 0)
-        frame_id, offset = _read_string(body, 8)
+        body, stamp_ns, frame_id, offset = _header(data)
         fx, fy, _, _, _, tz = _WRENCH.unpack_from(body, _align(offset, 8))
     except struct.error as error:
         raise ValueError(f"truncated WrenchStamped: {error}") from None
-    return seconds * NANOSECONDS + nanoseconds, frame_id, (fx, fy, tz)
+    return stamp_ns, frame_id, (fx, fy, tz)
 
 
 def encode_clock(stamp_ns: int) -> bytes:
