@@ -88,7 +88,10 @@ def run_metrics(series: RunSeries, bands: SettlingBands | None = None,
     tau_body = series.to_body(u)
     e_body = series.to_body(e)
     late = series.t_s >= settle_after_s
-    e_late = e[late] if late.any() else np.full((1, 3), np.nan)
+    e_late = e[late]
+    after = (per_axis(np.sqrt((e_late ** 2).mean(axis=0))),
+             per_axis(np.abs(e_late).max(axis=0))) if late.any() else (
+        per_axis([None] * 3), per_axis([None] * 3))  # a run shorter than 10 s
     return {
         "effort_eq32": per_axis(effort_eq32(u, e)),
         "effort_eq32_body": per_axis(effort_eq32(tau_body, e_body), BODY_AXES),
@@ -96,8 +99,8 @@ def run_metrics(series: RunSeries, bands: SettlingBands | None = None,
         "mean_abs_e": per_axis(np.abs(e).mean(axis=0)),
         "mean_abs_tau_body": per_axis(np.abs(tau_body).mean(axis=0), BODY_AXES),
         "mean_abs_e_body": per_axis(np.abs(e_body).mean(axis=0), BODY_AXES),
-        "rms_error_after_10s": per_axis(np.sqrt((e_late ** 2).mean(axis=0))),
-        "max_abs_error_after_10s": per_axis(np.abs(e_late).max(axis=0)),
+        "rms_error_after_10s": after[0],
+        "max_abs_error_after_10s": after[1],
         "max_abs_u": per_axis(np.abs(u).max(axis=0)),
         "chattering": per_axis(chattering_index(series.t_s, u)),
         "overshoot": per_axis(overshoot(e)),

@@ -5,8 +5,13 @@ from __future__ import annotations
 from mass_control.metrics import BODY_AXES, EARTH_AXES
 
 
+def format_metric(value: float | None, digits: int, width: int = 0) -> str:
+    """A metric value with ``digits`` decimals, or ``n/a`` for None (e.g. a run < 10 s)."""
+    return ("n/a" if value is None else f"{value:.{digits}f}").rjust(width)
+
+
 def _triple(block: dict, axes: tuple[str, ...], width: int = 8, digits: int = 3) -> str:
-    return " ".join(f"{block[axis]:>{width}.{digits}f}" for axis in axes)
+    return " ".join(format_metric(block[axis], digits, width) for axis in axes)
 
 
 def comparison_table(document: dict) -> str:
