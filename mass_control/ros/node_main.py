@@ -32,6 +32,10 @@ def run_node(executable: str, build: Callable[[], Node],
         return EXIT_CONFIGURATION_ERROR
     except (KeyboardInterrupt, ExternalShutdownException):
         return 0
+    except Exception:
+        if rclpy.ok():
+            raise
+        return 0  # a signal shut the context down mid-call (e.g. inside spin_once): normal
     finally:
         if node is not None:
             node.destroy_node()
