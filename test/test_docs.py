@@ -4,6 +4,7 @@ from ros_harness import REPO
 
 from mass_control.controller_node import common_parameters, law_parameter_specs
 from mass_control.laws import LAW_NAMES
+from mass_control.recorder_node import RECORDER_PARAMETERS
 from mass_control.reference_node import REFERENCE_PARAMETERS
 from mass_sim.plant_node import plant_parameters
 
@@ -13,6 +14,7 @@ def test_every_node_parameter_is_documented():
     names = {"scenario", "law"} | {spec.name for spec in plant_parameters(1000.0)}
     names |= {spec.name for spec in common_parameters()}
     names |= {spec.name for spec in REFERENCE_PARAMETERS}
+    names |= {spec.name for spec in RECORDER_PARAMETERS}
     for law in LAW_NAMES:
         names |= {spec.name for spec in law_parameter_specs(law)}
     missing = sorted(name for name in names if f"`{name}`" not in page)
