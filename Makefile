@@ -3,7 +3,7 @@
 #   make setup      create .venv/ and install requirements.txt (only when it changed), then build
 #   make build      colcon build into .build/ (isolated install: .build/install/mass_control/...)
 #   make test       ruff check + pytest (pytest's exit code, including 5 = no tests, fails it)
-#   make demo       the main job: all three laws, paper preset, table + runs/demo-offline/
+#   make demo       the main job: SIL of the three laws, recorded + evaluated into runs/demo/
 #   make reproduce  regenerate docs/reproduction.md
 #   make bench      closed-loop step benchmark
 #   make clean      remove .build/ (keeps the venv); make distclean removes .venv/ too
@@ -63,9 +63,11 @@ test: setup
 	cd $(ROOT) && $(RUFF) check .
 	cd $(ROOT) && $(PY) -m pytest -p no:cacheprovider
 
+# The main job: the three laws through the ROS pipeline (lockstep), recorded and evaluated.
 demo: setup
-	cd $(ROOT) && $(PY) -m mass_control.simulate --law all --preset paper --duration 100 \
-	    --out runs/demo-offline
+	rm -rf $(ROOT)/runs/demo
+	cd $(ROOT) && $(PY) -m mass_control.sil --laws cst,st_tde,ast_tde --mode lockstep \
+	    --duration 100 --out runs/demo
 
 reproduce: setup
 	cd $(ROOT) && $(PY) -m mass_control.reproduce

@@ -1,0 +1,167 @@
+"""``sil``: the main job. For each law, plant + reference + controller + recorder as separate
+processes on a DDS domain of their own (this host only), the controller activated over its
+lifecycle services, the run recorded to a rosbag2 bag, then every bag evaluated.
+
+    python -m mass_control.sil --laws cst,st_tde,ast_tde --mode lockstep --duration 100 \\
+        --out runs/NAME [--json]
+
+Writes ``<out>/<law>/`` (bag), ``<out>/logs/<law>/*.log`` (node output), and the report
+(``<out>/report/report.md``, ``report.html``, figures, ``summary.json``); prints the
+comparison table (or the ``simulate --json`` schema). Ctrl-C stops every process cleanly,
+every bag finalized.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+from mass_control.bag.reader import BagError
+from mass_control.evaluate import evaluate_to_report
+from mass_control.laws import LAW_NAMES
+from mass_control.processes import NodeGroup
+from mass_control.report_table import comparison_table
+from mass_control.sil_monitor import SilMonitor
+from mass_sim.config_files import available
+
+STARTUP_TIMEOUT_S = 60.0
+LOCKSTEP_MIN_RATE = 300.0  # steps per wall second below which a lockstep run is called stuck
+
+
+class Progress:
+    """One progress bar per law on stderr: simulated time over duration."""
+
+    def __init__(self, law: str, duration_s: float) -> None:
+        self.law, self.duration_s = law, duration_s
+        self.interactive = sys.stderr.isatty()
+        self._last_decile = -1
+
+    def show(self, simulated_s: float) -> None:
+        """Redraw (terminal) or print each new tenth (log)."""
+        fraction = min(1.0, simulated_s / self.duration_s) if self.duration_s else 0.0
+        bar = "#" * round(30 * fraction)
+        line = f"{self.law:<8} [{bar:<30}] {simulated_s:7.1f} / {self.duration_s:g} s"
+        if self.interactive:
+            print("\r" + line, end="", file=sys.stderr, flush=True)
+        elif int(fraction * 10) > self._last_decile:
+            self._last_decile = int(fraction * 10)
+            print(line, file=sys.stderr, flush=True)
+
+    def done(self) -> None:
+        """End the bar's line."""
+        self.show(self.duration_s)
+        if self.interactive:
+            print(file=sys.stderr)
+
+
+def domain_for(index: int) -> int:
+    """A DDS domain id per run (10..99), different for each law and each concurrent sil."""
+    return 10 + (os.getpid() * 7 + index * 13) % 90
+
+
+def run_law(law: str, index: int, args: argparse.Namespace) -> Path:
+    """One recorded SIL run; returns the bag directory."""
+    bag = args.out / law
+    domain_id = domain_for(index)
+    group = NodeGroup(domain_id, args.out / "logs" / law)
+    monitor = SilMonitor(domain_id)
+    lockstep = args.mode == "lockstep"
+    clock = ["-p", f"use_sim_time:={'true' if lockstep else 'false'}"]
+    start = [] if lockstep else ["-p", f"start_time:={round(time.time() + 8.0, 3)}"]
+    progress = Progress(law, args.duration)
+    try:
+        group.start("recorder", "recorder", "-p", f"output:={bag}")
+        group.start("reference", "reference", *clock, *start)
+        group.start("controller", "controller", *clock, "-p", f"law:={law}")
+        monitor.activate("controller", STARTUP_TIMEOUT_S)
+        # The recorder subscribes a topic once it sees a publisher: the controller's now, the
+        # plant's once it starts, which then waits for both odometry subscribers.
+        monitor.wait_for_graph({("publishers", "wrench"): 1, ("subscribers", "wrench"): 1,
+                                ("subscribers", "odom"): 1,
+                                ("publishers", "reference"): 1}, STARTUP_TIMEOUT_S)
+        plant = group.start("plant", "plant", "-p", f"mode:={args.mode}",
+                            "-p", f"duration:={args.duration}", "-p", f"scenario:={args.scenario}",
+                            "-p", "wait_for_subscribers:=2", *start)
+        limit_s = STARTUP_TIMEOUT_S + (args.duration / LOCKSTEP_MIN_RATE * 1000.0 if lockstep
+                                       else args.duration + 10.0)
+        deadline = time.monotonic() + limit_s
+        while plant.poll() is None:
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"{law}: the plant did not finish within {limit_s:.0f} s; "
+                                   f"see {group.log_dir}")
+            progress.show(monitor.plant_steps / 1000.0)
+            time.sleep(0.25)
+        if plant.returncode != 0:
+            raise RuntimeError(f"{law}: the plant exited with code {plant.returncode}:\n"
+                               f"{group.log('plant')[-2000:]}")
+        progress.done()
+        time.sleep(0.5)  # the last messages reach the recorder
+        if group.stop("recorder") != 0:
+            raise RuntimeError(f"{law}: the recorder failed:\n{group.log('recorder')[-2000:]}")
+    finally:
+        group.stop_all()
+        monitor.close()
+    return bag
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="sil", description=__doc__.splitlines()[0])
+    parser.add_argument("--laws", default=",".join(LAW_NAMES),
+                        help="comma-separated laws (default: all three)")
+    parser.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
+    parser.add_argument("--duration", type=float, default=100.0, help="simulated seconds")
+    parser.add_argument("--scenario", default="paper", help=f"one of {available('scenarios')}")
+    parser.add_argument("--out", type=Path, default=Path("runs") / "sil",
+                        help="run directory (must not hold bags of the same laws)")
+    parser.add_argument("--json", action="store_true", help="print the JSON document only")
+    return parser
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``sil``."""
+    args = _parser().parse_args(argv)
+    laws = [law.strip() for law in args.laws.split(",") if law.strip()]
+    unknown = [law for law in laws if law not in LAW_NAMES]
+    if unknown or not laws or args.duration <= 0.0:
+        print(f"sil: error: --laws must name some of {list(LAW_NAMES)} (got {args.laws!r}) "
+              f"and --duration must be > 0 (got {args.duration})", file=sys.stderr)
+        return 2
+    taken = [law for law in laws if (args.out / law).exists()]
+    if taken:
+        print(f"sil: error: {args.out} already holds bags for {taken}; choose another --out",
+              file=sys.stderr)
+        return 2
+    signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        bags = [run_law(law, index, args) for index, law in enumerate(laws)]
+    except KeyboardInterrupt:
+        print("\nsil: interrupted; every process stopped, bags finalized", file=sys.stderr)
+        return 130
+    except (RuntimeError, TimeoutError) as error:
+        print(f"sil: error: {error}", file=sys.stderr)
+        return 1
+    try:
+        document = evaluate_to_report(bags, args.out / "report", preset=args.scenario)
+    except BagError as error:
+        print(f"sil: error: evaluating the bags: {error}", file=sys.stderr)
+        return 1
+    if args.json:
+        print(json.dumps(document))
+    else:
+        print(comparison_table(document))
+        print(f"\nbags in {args.out}/<law>/, report in {args.out / 'report' / 'report.md'} "
+              f"and report.html")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

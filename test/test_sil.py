@@ -1,0 +1,84 @@
+"""The main job, ``sil``, as a user runs it: real processes, a recorded bag, its report."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+from ros_harness import REPO, child_env
+
+from mass_control.bag.reader import read_messages
+from mass_control.scenario import load_scenario
+from mass_control.simulate import simulate_law
+from mass_control.summary import run_summary
+
+
+def sil(*args, timeout=240):
+    return subprocess.run([sys.executable, "-m", "mass_control.sil", *args], cwd=REPO,
+                          env=child_env(), capture_output=True, text=True, timeout=timeout,
+                          stdin=subprocess.DEVNULL, check=False)
+
+
+def test_lockstep_sil_bag_evaluates_to_the_offline_numbers(tmp_path):
+    """11 simulated seconds of CST recorded, evaluated from the bag alone: equal to simulate."""
+    out = tmp_path / "run"
+    result = sil("--laws", "cst", "--duration", "11", "--out", str(out), "--json")
+    assert result.returncode == 0, result.stderr[-3000:]
+    document = json.loads(result.stdout)
+    [run] = document["runs"]
+    offline = run_summary(simulate_law(load_scenario("paper"), "cst", duration_s=11.0))
+    assert run["law"] == "cst" and run["bounded"] and run["steps"] == offline["steps"] == 11000
+    # Metrics from bag data: doubles carried exactly; the reference reaches the controller
+    # through horizon messages whose interpolation carries round-off (~1e-14 m, ~1e-11 m/s^2
+    # in acceleration): 1e-9 relative (1e-12 absolute near zero). The chattering index
+    # differentiates the command (divides by dt = 1 ms), which lifts that round-off to
+    # ~1e-8 relative: 1e-6 for it (docs/bags.md).
+    for key, block in offline.items():
+        if isinstance(block, dict):
+            rel = 1e-6 if key == "chattering" else 1e-9
+            for axis, value in block.items():
+                if value is None:  # e.g. a settling time never reached in 11 s
+                    assert run[key][axis] is None, (key, axis)
+                else:
+                    assert run[key][axis] == pytest.approx(value, rel=rel, abs=1e-12), \
+                        (key, axis)
+    assert (out / "report" / "report.md").is_file() and (out / "report" / "report.html").is_file()
+    counts = {}
+    for topic, _, _, _ in read_messages(out / "cst", ["odom", "wrench"]):
+        counts[topic.lstrip("/")] = counts.get(topic.lstrip("/"), 0) + 1
+    assert counts == {"odom": 11000, "wrench": 11000}
+
+
+def test_ctrl_c_stops_every_process_and_finalizes_the_bag(tmp_path):
+    out = tmp_path / "interrupted"
+    process = subprocess.Popen([sys.executable, "-m", "mass_control.sil", "--laws", "ast_tde",
+                                "--duration", "100", "--out", str(out)], cwd=REPO,
+                               env=child_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True, stdin=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 90
+        while not (out / "logs" / "ast_tde" / "plant.log").exists():
+            assert time.monotonic() < deadline, "the plant never started"
+            time.sleep(0.2)
+        time.sleep(3.0)  # the run is under way
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=60)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    assert process.returncode == 130, stderr[-2000:]
+    assert "interrupted" in stderr
+    ps = subprocess.run(["ps", "-eo", "args"], capture_output=True, text=True, check=True)
+    assert str(out) not in ps.stdout  # no recorder (or other node) of this run survived
+    assert (out / "ast_tde" / "metadata.yaml").is_file()
+    odometry = [m for topic, _, _, m in read_messages(out / "ast_tde", ["odom"])]
+    assert len(odometry) > 100
+
+
+def test_unknown_law_is_refused_before_anything_starts(tmp_path):
+    result = sil("--laws", "cst,pid", "--out", str(tmp_path / "x"), timeout=60)
+    assert result.returncode == 2
+    assert "pid" in result.stderr and "Traceback" not in result.stderr
+    assert not (tmp_path / "x").exists()
