@@ -136,7 +136,8 @@ def test_installed_simulate_help_runs(colcon_install):
     assert 'usage' in (proc.stdout + proc.stderr).lower(), output(proc)
 
 
-@pytest.mark.parametrize('name', ['plant', 'controller', 'reference', 'simulate'])
+@pytest.mark.parametrize('name', ['plant', 'controller', 'reference', 'recorder', 'evaluate',
+                                  'sil', 'simulate'])
 def test_install_has_node_executables(colcon_install, name):
     exe = colcon_install / PKG / 'lib' / PKG / name
     assert exe.is_file() and os.access(exe, os.X_OK), f'{exe} missing or not executable'
