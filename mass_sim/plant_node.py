@@ -71,10 +71,9 @@ def plant_parameters(default_rate_hz: float, initial_state: tuple[float, ...] = 
                       strictly_positive=True),
         ParameterSpec("startup_timeout", 60.0, "lockstep: wall time [s] to wait for the first "
                       "wrench (discovery, activation) before giving up", strictly_positive=True),
-        ParameterSpec("wait_for_subscribers", 0, "lockstep: before the first step, wait until "
-                      "this many subscriptions are matched on odom (e.g. 2: controller and "
-                      "recorder), so that no subscriber misses the start", kind="int",
-                      minimum=0),
+        ParameterSpec("wait_for_subscribers", 0, "before the first step, wait until this many "
+                      "subscriptions are matched on odom (e.g. 2: controller and recorder), so "
+                      "that no subscriber misses the start", kind="int", minimum=0),
         ParameterSpec("frame_id", "world_ned", "earth frame of odometry and disturbance",
                       kind="str"),
         ParameterSpec("child_frame_id", "base_link_frd", "body frame of the odometry twist",
@@ -228,9 +227,7 @@ class PlantNode(Node):
         With ``wait_for_subscribers`` it first waits for that many matched odom subscriptions.
         """
         give_up = time.monotonic() + self.params["startup_timeout"]
-        while (self.odom_publisher.get_subscription_count() < self.params["wait_for_subscribers"]
-               and self.context.ok() and time.monotonic() < give_up):
-            self.executor_for_services.spin_once(timeout_sec=0.05)
+        self._wait_for_subscribers(give_up)
         while not self.wait_for_wrench(0, 0.2):
             if not self.context.ok():
                 return False
@@ -242,8 +239,15 @@ class PlantNode(Node):
             self.executor_for_services.spin_once(timeout_sec=0.0)
         return True
 
+    def _wait_for_subscribers(self, give_up: float) -> None:
+        """Until ``wait_for_subscribers`` odom subscriptions are matched (or ``give_up``)."""
+        while (self.odom_publisher.get_subscription_count() < self.params["wait_for_subscribers"]
+               and self.context.ok() and time.monotonic() < give_up):
+            self.executor_for_services.spin_once(timeout_sec=0.05)
+
     def run_realtime(self) -> int:
         """Absolute-deadline loop: sleep to tick k, take wrenches, integrate, publish."""
+        self._wait_for_subscribers(time.monotonic() + self.params["startup_timeout"])
         self._request_realtime_priority()
         start_ns = self._realtime_start_ns()
         steps = self.last_step()

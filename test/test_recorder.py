@@ -132,7 +132,8 @@ def test_killed_recorder_is_recovered(nodes, domain_id, tmp_path):
         nodes.start("controller", "controller", "--ros-args", "-p", "law:=cst",
                     "-p", "autostart:=true")
         nodes.start("plant", "plant", "--ros-args", "-p", "mode:=realtime",
-                    "-p", "duration:=6.0", "-p", f"start_time:={start_time}")
+                    "-p", "duration:=6.0", "-p", f"start_time:={start_time}",
+                    "-p", "wait_for_subscribers:=3")  # controller, recorder, this test
         wait_until(lambda: len(received) >= 2500, 40, "2.5 s of odometry")
         kill_ns = time.time_ns()
         nodes.procs["recorder"].kill()
