@@ -66,7 +66,6 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
-            # Entry points are added as their modules land: replay next.
             'plant = mass_sim.plant_node:main',
             'controller = mass_control.controller_node:main',
             'recorder = mass_control.recorder_node:main',
@@ -74,6 +73,7 @@ setup(
             'simulate = mass_control.simulate:main',
             'evaluate = mass_control.evaluate:main',
             'sil = mass_control.sil:main',
+            'replay = mass_control.replay:main',
         ],
     },
 )
