@@ -35,16 +35,10 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
 
-from rosbags.highlevel.anyreader import AnyReaderError
-from rosbags.rosbag2 import ReaderError
-
 from mass_control.bag.reader import (
     BagError,
     BagReader,
-    _describe,
-    _describe_unexpected,
     normalize_topic,
-    recover_hint,
 )
 
 PROG = "mass_control.replay"
@@ -103,19 +97,8 @@ class RawBagReader(BagReader):
         connections = [c for c in reader.connections if c.topic in wanted]
         if not connections:
             return
-        stream = reader.messages(connections=connections)
-        while True:
-            try:
-                connection, log_time_ns, raw = next(stream)
-            except StopIteration:
-                return
-            except (ReaderError, AnyReaderError) as error:
-                raise BagError(self._explain(_describe(error))) from None
-            except Exception as error:  # a storage failure rosbags does not wrap
-                raise BagError(f"{self.path}: corrupt bag while reading "
-                               f"({_describe_unexpected(error)}); {recover_hint(self.path)}"
-                               ) from None
-            yield RawMessage(connection.topic, int(log_time_ns), bytes(raw))
+        for connection, log_time_ns, raw in self.records(connections):
+            yield RawMessage(connection.topic, log_time_ns, bytes(raw))
 
 
 def _enum_value(value: Any) -> int:

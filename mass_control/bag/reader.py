@@ -377,6 +377,25 @@ class BagReader:
             data.update(getattr(metadata, "custom", None) or {})
         return data
 
+    def records(self, connections: list[Any]) -> Iterator[tuple[Any, int, bytes]]:
+        """(connection, log time [ns], serialized bytes) of ``connections``, log-time order.
+
+        A corrupt or truncated record raises BagError (with the recover hint).
+        """
+        stream = self._open_reader.messages(connections=connections)
+        while True:
+            try:
+                connection, log_time_ns, raw = next(stream)
+            except StopIteration:
+                return
+            except (ReaderError, AnyReaderError, SerdeError) as error:
+                raise BagError(self._explain(_describe(error))) from None
+            except Exception as error:  # a storage failure rosbags does not wrap
+                raise BagError(f"{self.path}: corrupt bag while reading "
+                               f"({_describe_unexpected(error)}); {recover_hint(self.path)}"
+                               ) from None
+            yield connection, int(log_time_ns), raw
+
     def messages(self, topics: Iterable[str] | None = None) -> Iterator[BagMessage]:
         """Decoded messages of ``topics`` (names with or without ``/``; None: all) in log-time
         order.
@@ -397,18 +416,7 @@ class BagReader:
             topic, msgtype = unknown[0]
             raise BagError(f"{self.path}: topic {topic!r} has message type {msgtype!r}, which "
                            f"cannot be decoded: {reader.unknown_types[msgtype]}")
-        stream = reader.messages(connections=connections)
-        while True:
-            try:
-                connection, log_time_ns, raw = next(stream)
-            except StopIteration:
-                return
-            except (ReaderError, AnyReaderError, SerdeError) as error:
-                raise BagError(self._explain(_describe(error))) from None
-            except Exception as error:  # a storage failure rosbags does not wrap
-                raise BagError(f"{self.path}: corrupt bag while reading "
-                               f"({_describe_unexpected(error)}); {recover_hint(self.path)}"
-                               ) from None
+        for connection, log_time_ns, raw in self.records(connections):
             try:
                 message = reader.typestore.deserialize_cdr(raw, connection.msgtype)
             except (SerdeError, KeyError, ValueError, IndexError) as error:
