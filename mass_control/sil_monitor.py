@@ -2,40 +2,24 @@
 
 from __future__ import annotations
 
-import threading
 import time
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.signals import SignalHandlerOptions
 
+from mass_control.ros.background_node import BackgroundNode
 from mass_control.ros.lifecycle_client import change_state
 
 PLANT_STATUS = "mass_control: plant"
 
 
-class SilMonitor:
-    """An rclpy node in a context of its own on the run's domain, spun in a thread."""
+class SilMonitor(BackgroundNode):
+    """The ``sil`` node on the run's domain, spun in a thread."""
 
     def __init__(self, domain_id: int) -> None:
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=domain_id,
-                   signal_handler_options=SignalHandlerOptions.NO)
-        self.node = rclpy.create_node("sil", context=self.context)
+        super().__init__("sil", domain_id)
         self.plant_steps = 0
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, 10)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self._thread = threading.Thread(target=self._spin, daemon=True)
-        self._thread.start()
-
-    def _spin(self) -> None:
-        try:
-            while self.context.ok():
-                self.executor.spin_once(timeout_sec=0.05)
-        except ExternalShutdownException:
-            pass
+        self.start()
 
     def _on_diagnostics(self, array: DiagnosticArray) -> None:
         for status in array.status:
@@ -62,8 +46,3 @@ class SilMonitor:
                 raise TimeoutError(f"ROS graph not ready within {timeout_s} s: {missing}")
             time.sleep(0.05)
         time.sleep(1.0)  # both sides of each discovered pair match within this
-
-    def close(self) -> None:
-        """Shut the context down."""
-        self.context.try_shutdown()
-        self._thread.join(timeout=5.0)

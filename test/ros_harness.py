@@ -12,13 +12,13 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
 import numpy as np
 
 from mass_control.reference import Trajectory
+from mass_control.ros.background_node import BackgroundNode
 from mass_control.ros.messages import ns_from_time, odometry_sample, wrench_vector
 from mass_control.series import RunSeries
 from mass_sim.measurement import command_from_body_wrench, measurement_from_odometry
@@ -144,33 +144,16 @@ class NodeProcesses:
             self.stop(label)
 
 
-class TopicRecorder:
+class TopicRecorder(BackgroundNode):
     """An in-process rclpy node (own context and domain) keeping every message it receives."""
 
     def __init__(self, domain_id: int, topics: dict[str, tuple[type, object]]) -> None:
-        import rclpy
-        from rclpy.executors import SingleThreadedExecutor
-
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = rclpy.create_node("test_recorder", context=self.context)
+        super().__init__("test_recorder", domain_id)
         self.messages: dict[str, list] = {topic: [] for topic in topics}
         for topic, (kind, qos) in topics.items():
             self.node.create_subscription(kind, topic, self.messages[topic].append, qos)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self._thread = threading.Thread(target=self._spin, daemon=True)
-        self._thread.start()
-
-    def _spin(self) -> None:
-        from rclpy.executors import ExternalShutdownException
-
-        try:
-            while self.context.ok():
-                self.executor.spin_once(timeout_sec=0.05)
-        except ExternalShutdownException:
-            pass  # close() shut the context down while the executor waited
+        self.start()
 
     def wait_for(self, topic: str, count: int, timeout: float) -> list:
         """Block until ``count`` messages arrived on ``topic`` (or ``timeout`` passed)."""
@@ -188,10 +171,6 @@ class TopicRecorder:
             time.sleep(0.05)
         time.sleep(0.5)  # the writer side matches the reader about as fast; give it margin
 
-    def close(self) -> None:
-        """Shut the context down and join the spinning thread."""
-        self.context.try_shutdown()
-        self._thread.join(timeout=5)
 
 
 def series_from_messages(odometry: list, wrenches: list,
