@@ -40,8 +40,12 @@ def wrap_to_pi(angle: float) -> float:
 
 
 def unwrap_yaw(previous_unwrapped: float, measured: float) -> float:
-    """Continuous yaw [rad]: ``measured`` moved by whole turns to lie within pi of the previous."""
-    return previous_unwrapped + wrap_to_pi(measured - previous_unwrapped)
+    """Continuous yaw [rad]: ``measured`` moved by whole turns to lie within pi of the previous.
+
+    Exactly ``measured`` when no turn is added, so that the result does not depend on the
+    chain of earlier samples (replays and repeated horizons give the same bits).
+    """
+    return measured + TWO_PI * round((previous_unwrapped - measured) / TWO_PI)
 
 
 def yaw_to_quaternion(psi: float) -> Quaternion:
