@@ -17,6 +17,7 @@ from mass_control.laws import ControlLaw
 from mass_control.laws.base import NANOSECONDS
 from mass_control.laws.tde import TimeDelayEstimationLaw
 from mass_control.reference import Trajectory
+from mass_control.run_outcome import RunOutcome
 from mass_control.series import RunSeries
 from mass_sim.integrator import State
 from mass_sim.plant import Plant
@@ -27,27 +28,12 @@ def stamp_to_seconds(stamp_ns: int) -> float:
     return stamp_ns / NANOSECONDS
 
 
-@dataclass
-class ClosedLoopRun:
-    """Outcome of one run: its samples, whether it stayed bounded, and what it cost."""
+@dataclass(kw_only=True)
+class ClosedLoopRun(RunOutcome):
+    """An offline run: its outcome, with the step and duration it was asked for [s]."""
 
-    law: str
     dt_s: float
     duration_s: float
-    series: RunSeries
-    wall_s: float
-    diverged_at_s: float | None = None
-    divergence_reason: str | None = None
-
-    @property
-    def bounded(self) -> bool:
-        """True when no sample left the divergence limits."""
-        return self.diverged_at_s is None
-
-    @property
-    def steps(self) -> int:
-        """Number of control samples taken."""
-        return len(self.series)
 
 
 def run_closed_loop(plant: Plant, law: ControlLaw, trajectory: Trajectory,

@@ -48,7 +48,6 @@ import numpy as np
 
 from mass_control.bag.reader import BagError, BagReader
 from mass_control.divergence import DivergenceLimits
-from mass_control.metrics import null_metrics, run_metrics
 from mass_control.plots import comparison_figure, run_figures
 from mass_control.reference_horizon import ReferenceHorizon
 from mass_control.report_table import comparison_table
@@ -60,8 +59,10 @@ from mass_control.report_tables import (
     response_table,
 )
 from mass_control.ros.messages import ns_from_time, odometry_sample, reference_points
+from mass_control.run_outcome import RunOutcome
 from mass_control.scenario import load_scenario, scenario_names
 from mass_control.series import RunSeries
+from mass_control.summary import run_summary
 from mass_sim.measurement import command_from_body_wrench, measurement_from_odometry
 
 NANOSECONDS = 1_000_000_000
@@ -87,36 +88,18 @@ class MissingTopicsError(BagError):
     """A bag lacks topics the evaluation needs (exit code 1)."""
 
 
-@dataclass
-class BagRun:
-    """One bag turned into a run: its series and what the comparison document needs."""
+@dataclass(kw_only=True)
+class BagRun(RunOutcome):
+    """One bag turned into a run: its outcome and what the comparison document needs."""
 
     bag: Path
-    law: str
     preset: str | None
-    series: RunSeries
     stamps_ns: np.ndarray
-    wall_s: float
-    diverged_at_s: float | None = None
-    divergence_reason: str | None = None
     notes: list[str] = field(default_factory=list)
-
-    @property
-    def bounded(self) -> bool:
-        """True when no sample left the divergence limits."""
-        return self.diverged_at_s is None
-
-    @property
-    def steps(self) -> int:
-        """Number of samples evaluated."""
-        return len(self.series)
 
     def summary(self) -> dict:
         """The run's entry of the comparison document (the schema of ``simulate --json``)."""
-        metrics = run_metrics(self.series) if self.bounded else null_metrics()
-        return {"law": self.law, "bounded": self.bounded, "diverged_at_s": self.diverged_at_s,
-                "divergence_reason": self.divergence_reason, "steps": self.steps,
-                "wall_s": self.wall_s, **metrics}
+        return run_summary(self)
 
 
 # --- reading a bag ---------------------------------------------------------------------

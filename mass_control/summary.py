@@ -8,9 +8,10 @@ from __future__ import annotations
 
 from mass_control.closed_loop import ClosedLoopRun
 from mass_control.metrics import null_metrics, run_metrics
+from mass_control.run_outcome import RunOutcome
 
 
-def run_summary(run: ClosedLoopRun) -> dict:
+def run_summary(run: RunOutcome) -> dict:
     """One run's entry; a diverged run carries its time and reason, and null metrics."""
     metrics = run_metrics(run.series) if run.bounded else null_metrics()
     return {
