@@ -40,6 +40,18 @@ def isolated_environment(domain_id: int) -> dict[str, str]:
     return env
 
 
+def stop_process(process: subprocess.Popen, grace_s: float = 10.0) -> int | None:
+    """SIGINT, then SIGKILL after ``grace_s``; returns the exit code."""
+    if process.poll() is None:
+        process.send_signal(signal.SIGINT)
+        try:
+            process.wait(timeout=grace_s)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait(timeout=5.0)
+    return process.returncode
+
+
 class NodeGroup:
     """The node processes of one run; :meth:`stop_all` leaves none behind."""
 
@@ -65,16 +77,9 @@ class NodeGroup:
 
     def stop(self, label: str, grace_s: float = 10.0) -> int | None:
         """SIGINT, then SIGKILL after ``grace_s``; returns the exit code."""
-        process = self.processes[label]
-        if process.poll() is None:
-            process.send_signal(signal.SIGINT)
-            try:
-                process.wait(timeout=grace_s)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait(timeout=5.0)
+        code = stop_process(self.processes[label], grace_s)
         self._logs[label].close()
-        return process.returncode
+        return code
 
     def stop_all(self) -> None:
         """Stop every process still running, the last started first."""

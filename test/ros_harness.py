@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import itertools
 import os
-import signal
 import subprocess
 import sys
 import time
@@ -17,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mass_control.processes import stop_process
 from mass_control.reference import Trajectory
 from mass_control.ros.background_node import BackgroundNode
 from mass_control.ros.messages import ns_from_time, odometry_sample, wrench_vector
@@ -129,13 +129,7 @@ class NodeProcesses:
     def stop(self, label: str) -> None:
         """SIGINT, then SIGKILL after 5 s."""
         proc = self.procs[label]
-        if proc.poll() is None:
-            proc.send_signal(signal.SIGINT)
-            try:
-                proc.wait(timeout=5)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait(timeout=5)
+        stop_process(proc, grace_s=5.0)
         proc.log_file.close()
 
     def stop_all(self) -> None:
