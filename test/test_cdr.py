@@ -22,10 +22,44 @@ from mass_control.ros.cdr import (
     encode_vector3,
     encode_wrench,
 )
-from mass_control.ros.messages import fill_odometry, fill_vector3, fill_wrench
+from mass_control.ros.messages import time_from_ns
+from mass_sim.kinematics import Vec3
 from mass_sim.measurement import OdometrySample
 
 SAMPLE = OdometrySample(12.5, -3.25, 0.0, 0.0, math.sin(0.4), math.cos(0.4), 1.2, -0.3, 0.05)
+
+
+# How an rclpy node would fill the generated messages (the reference for the CDR code).
+
+
+def fill_odometry(message: Odometry, stamp_ns: int, sample: OdometrySample) -> Odometry:
+    """Write ``sample`` into a (reused) Odometry; frame names are left as they are."""
+    message.header.stamp = time_from_ns(stamp_ns)
+    pose = message.pose.pose
+    pose.position.x, pose.position.y, pose.position.z = sample.x, sample.y, 0.0
+    orientation = pose.orientation
+    orientation.x, orientation.y, orientation.z, orientation.w = (
+        sample.qx, sample.qy, sample.qz, sample.qw)
+    twist = message.twist.twist
+    twist.linear.x, twist.linear.y, twist.linear.z = sample.u, sample.v, 0.0
+    twist.angular.x, twist.angular.y, twist.angular.z = 0.0, 0.0, sample.r
+    return message
+
+
+def fill_wrench(message: WrenchStamped, stamp_ns: int, tau_body: Vec3) -> WrenchStamped:
+    """Write the body-frame generalized force (X [N], Y [N], N [N m]) into a WrenchStamped."""
+    message.header.stamp = time_from_ns(stamp_ns)
+    force, torque = message.wrench.force, message.wrench.torque
+    force.x, force.y, force.z = tau_body[0], tau_body[1], 0.0
+    torque.x, torque.y, torque.z = 0.0, 0.0, tau_body[2]
+    return message
+
+
+def fill_vector3(message: Vector3Stamped, stamp_ns: int, vector: Vec3) -> Vector3Stamped:
+    """Write a 3-vector and its stamp into a (reused) Vector3Stamped."""
+    message.header.stamp = time_from_ns(stamp_ns)
+    message.vector.x, message.vector.y, message.vector.z = vector
+    return message
 
 
 @pytest.mark.parametrize("frames", [("world_ned", "base_link_frd"), ("", "b"),

@@ -8,7 +8,7 @@ integer nanoseconds.
 from __future__ import annotations
 
 from builtin_interfaces.msg import Duration, Time
-from geometry_msgs.msg import Transform, Twist, Vector3Stamped, WrenchStamped
+from geometry_msgs.msg import Transform, Twist, WrenchStamped
 from nav_msgs.msg import Odometry
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
@@ -30,20 +30,6 @@ def ns_from_time(stamp: Time | Duration) -> int:
     return stamp.sec * NANOSECONDS + stamp.nanosec
 
 
-def fill_odometry(message: Odometry, stamp_ns: int, sample: OdometrySample) -> Odometry:
-    """Write ``sample`` into a (reused) Odometry; frame names are left as they are."""
-    message.header.stamp = time_from_ns(stamp_ns)
-    pose = message.pose.pose
-    pose.position.x, pose.position.y, pose.position.z = sample.x, sample.y, 0.0
-    orientation = pose.orientation
-    orientation.x, orientation.y, orientation.z, orientation.w = (
-        sample.qx, sample.qy, sample.qz, sample.qw)
-    twist = message.twist.twist
-    twist.linear.x, twist.linear.y, twist.linear.z = sample.u, sample.v, 0.0
-    twist.angular.x, twist.angular.y, twist.angular.z = 0.0, 0.0, sample.r
-    return message
-
-
 def odometry_sample(message: Odometry) -> OdometrySample:
     """The planar fields of an Odometry (no check of frames or finiteness here)."""
     pose, twist = message.pose.pose, message.twist.twist
@@ -52,26 +38,10 @@ def odometry_sample(message: Odometry) -> OdometrySample:
                           twist.linear.x, twist.linear.y, twist.angular.z)
 
 
-def fill_wrench(message: WrenchStamped, stamp_ns: int, tau_body: Vec3) -> WrenchStamped:
-    """Write the body-frame generalized force (X [N], Y [N], N [N m]) into a WrenchStamped."""
-    message.header.stamp = time_from_ns(stamp_ns)
-    force, torque = message.wrench.force, message.wrench.torque
-    force.x, force.y, force.z = tau_body[0], tau_body[1], 0.0
-    torque.x, torque.y, torque.z = 0.0, 0.0, tau_body[2]
-    return message
-
-
 def wrench_vector(message: WrenchStamped) -> Vec3:
     """(force.x, force.y, torque.z) of a WrenchStamped."""
     wrench = message.wrench
     return (wrench.force.x, wrench.force.y, wrench.torque.z)
-
-
-def fill_vector3(message: Vector3Stamped, stamp_ns: int, vector: Vec3) -> Vector3Stamped:
-    """Write a 3-vector and its stamp into a (reused) Vector3Stamped."""
-    message.header.stamp = time_from_ns(stamp_ns)
-    message.vector.x, message.vector.y, message.vector.z = vector
-    return message
 
 
 def trajectory_message(points: list[ReferencePoint], frame_id: str,
