@@ -1,8 +1,12 @@
-"""The offline closed loop: plant (RK4, ZOH) and a law stepped at t_k = k dt, no ROS.
+"""The offline closed loop: plant (RK4 at dt) and a law stepped at the sampled steps, no ROS.
 
-Sample k: measure (eta_k, eta_dot_k) at t_k, sample the reference at t_k, compute U_k, then
-hold U_k while the plant integrates to t_{k+1}. Times are integer nanoseconds, exactly as
-ROS stamps carry them, so a lockstep ROS run sees the same dt to the last bit.
+At a sample step i (every step by default, see :class:`SampleSchedule`): measure
+(eta, eta_dot) at t_i = i dt, sample the reference at t_i, compute U_c, limit the body
+wrench tau = J^T U_c (:class:`LimitedLaw`), then hold tau in the body frame (the thrusters
+turn with the ship) while the plant integrates, U_c = J(psi) tau at each step, until the next
+sample: exactly what the plant node does with a wrench message. Times are integer
+nanoseconds, as ROS stamps carry them, so a lockstep ROS run sees the same dt to the last
+bit. Rows are recorded at the sample steps.
 """
 
 from __future__ import annotations
@@ -12,14 +16,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mass_control.command_limits import DEFAULT_LIMITS, CommandLimits
 from mass_control.divergence import DivergenceLimits
 from mass_control.laws import ControlLaw
 from mass_control.laws.base import NANOSECONDS
 from mass_control.laws.tde import TimeDelayEstimationLaw
+from mass_control.limited_law import LimitedLaw
 from mass_control.reference import Trajectory
 from mass_control.run_outcome import RunOutcome
+from mass_control.sampling import SampleSchedule
 from mass_control.series import RunSeries
 from mass_sim.integrator import State
+from mass_sim.measurement import command_from_body_wrench
 from mass_sim.plant import Plant
 
 
@@ -38,35 +46,45 @@ class ClosedLoopRun(RunOutcome):
 
 def run_closed_loop(plant: Plant, law: ControlLaw, trajectory: Trajectory,
                     initial_state: State, duration_s: float, dt_s: float,
-                    limits: DivergenceLimits | None = None) -> ClosedLoopRun:
-    """Run n = round(duration / dt) samples k = 0..n-1; stop at the first divergent sample."""
+                    limits: DivergenceLimits | None = None,
+                    command_limits: CommandLimits = DEFAULT_LIMITS,
+                    schedule: SampleSchedule | None = None) -> ClosedLoopRun:
+    """Integrate n = round(duration / dt) steps, stepping the law at ``schedule``'s steps
+    (every one by default); stop at the first divergent sample."""
     limits = limits or DivergenceLimits()
     dt_ns = round(dt_s * NANOSECONDS)
     steps = round(duration_s / dt_s)
+    sample_steps = set((schedule or SampleSchedule()).steps(steps))
     with_tde = isinstance(law, TimeDelayEstimationLaw)
+    limited = LimitedLaw(law, command_limits)
     rows: list[tuple] = []
     state = tuple(initial_state)
+    tau: tuple[float, ...] = (0.0, 0.0, 0.0)
     diverged_at_s = reason = None
-    law.reset()
+    limited.reset()
     started = time.perf_counter()
-    for k in range(steps):
-        stamp_ns = k * dt_ns
+    for step in range(steps):
+        stamp_ns = step * dt_ns
         t_s = stamp_to_seconds(stamp_ns)
-        eta, eta_dot = state[:3], state[3:]
-        reference = trajectory.sample(t_s)
-        u = law.step(stamp_ns, eta, eta_dot, reference)
-        k1, k2 = law.gains
-        row = (t_s, eta, eta_dot, reference[0], reference[1], u, law.sliding_surface, k1, k2,
-               plant.disturbance.force_earth(t_s, eta[2], eta_dot))
-        if with_tde:
-            eta_ddot = plant.acceleration(t_s, state, u)
-            row += (law.tde_estimate, law.perturbation(eta, eta_dot, eta_ddot, u))
-        rows.append(row)
-        error = tuple(a - b for a, b in zip(eta, reference[0], strict=True))
-        reason = limits.violation(error, eta_dot, u)
-        if reason is not None:
-            diverged_at_s = t_s
-            break
+        if step in sample_steps:
+            eta, eta_dot = state[:3], state[3:]
+            reference = trajectory.sample(t_s)
+            tau = limited.step(stamp_ns, eta, eta_dot, reference)
+            u = command_from_body_wrench(eta[2], tau)
+            k1, k2 = law.gains
+            row = (t_s, eta, eta_dot, reference[0], reference[1], u, law.sliding_surface, k1,
+                   k2, plant.disturbance.force_earth(t_s, eta[2], eta_dot))
+            if with_tde:
+                eta_ddot = plant.acceleration(t_s, state, u)
+                row += (law.tde_estimate, law.perturbation(eta, eta_dot, eta_ddot, u))
+            rows.append(row)
+            error = tuple(a - b for a, b in zip(eta, reference[0], strict=True))
+            reason = limits.violation(error, eta_dot, u)
+            if reason is not None:
+                diverged_at_s = t_s
+                break
+        else:
+            u = command_from_body_wrench(state[2], tau)
         state = plant.step(t_s, state, u, dt_s)
     wall_s = time.perf_counter() - started
     return ClosedLoopRun(law=law.name, dt_s=dt_s, duration_s=duration_s,

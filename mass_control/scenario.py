@@ -1,7 +1,8 @@
 """A whole scenario: plant, reference, law parameter overrides and run settings.
 
 A scenario file ``config/scenarios/<name>.yaml`` has three sections: ``plant`` (read by
-:mod:`mass_sim.scenario`), ``control`` (the reference and per-law overrides) and ``run``
+:mod:`mass_sim.scenario`), ``control`` (the reference, per-law overrides and optionally the
+``command_limits`` of :class:`CommandLimits`, default :data:`DEFAULT_LIMITS`) and ``run``
 (duration, divergence limits). Law gains come from ``config/laws/<law>.yaml``, a ROS 2
 parameter file (``/**: ros__parameters: ...``) that the controller node loads too.
 """
@@ -13,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from mass_control.command_limits import DEFAULT_LIMITS, CommandLimits
 from mass_control.divergence import DivergenceLimits
 from mass_control.laws import LAW_NAMES, ControlLaw, make_law
 from mass_control.reference import CircleTrajectory, trajectory_from_mapping
@@ -55,6 +57,7 @@ class Scenario:
     plant: PlantScenario
     trajectory: CircleTrajectory
     law_overrides: Mapping[str, Mapping[str, Any]]
+    command_limits: CommandLimits
     duration_s: float
     limits: DivergenceLimits
 
@@ -71,7 +74,7 @@ def load_scenario(name: str) -> Scenario:
     where = path.stem
     require_keys(document, ("description", "plant", "control", "run"), where)
     control = sub_mapping(document, "control", where)
-    require_keys(control, ("reference", "law_overrides"), f"{where}.control")
+    require_keys(control, ("reference", "law_overrides", "command_limits"), f"{where}.control")
     overrides = sub_mapping(control, "law_overrides", f"{where}.control")
     require_keys(overrides, LAW_NAMES, f"{where}.control.law_overrides")
     for law in overrides:
@@ -86,6 +89,10 @@ def load_scenario(name: str) -> Scenario:
         trajectory=trajectory_from_mapping(sub_mapping(control, "reference", f"{where}.control"),
                                            f"{where}.control.reference"),
         law_overrides=overrides,
+        command_limits=CommandLimits.from_mapping(
+            sub_mapping(control, "command_limits", f"{where}.control",
+                        {"max_abs": list(DEFAULT_LIMITS.max_abs)}),
+            f"{where}.control.command_limits"),
         duration_s=finite_float(run.get("duration_s", 100.0), f"{where}.run.duration_s",
                                 strictly_positive=True),
         limits=DivergenceLimits.from_mapping(sub_mapping(run, "divergence", f"{where}.run")),

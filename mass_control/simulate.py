@@ -18,20 +18,25 @@ from mass_control.closed_loop import ClosedLoopRun, run_closed_loop
 from mass_control.laws import LAW_NAMES
 from mass_control.plots import run_figures
 from mass_control.report_table import comparison_table
+from mass_control.sampling import SampleSchedule
 from mass_control.scenario import Scenario, load_scenario, scenario_names
 from mass_control.summary import comparison_document
 from mass_sim.validation import ConfigurationError, finite_float
 
 
 def simulate_law(scenario: Scenario, law: str, duration_s: float | None = None,
-                 dt_s: float | None = None) -> ClosedLoopRun:
-    """One offline run of ``law`` in ``scenario`` (its duration and dt unless given)."""
+                 dt_s: float | None = None,
+                 schedule: SampleSchedule | None = None) -> ClosedLoopRun:
+    """One offline run of ``law`` in ``scenario`` (its duration and dt unless given; the law
+    sampled at every step unless ``schedule`` says otherwise)."""
     return run_closed_loop(
         scenario.plant.build_plant(), scenario.make_law(law), scenario.trajectory,
         scenario.plant.initial_state,
         duration_s=scenario.duration_s if duration_s is None else duration_s,
         dt_s=scenario.plant.dt_s if dt_s is None else dt_s,
         limits=scenario.limits,
+        command_limits=scenario.command_limits,
+        schedule=schedule,
     )
 
 

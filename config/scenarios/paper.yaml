@@ -24,5 +24,8 @@ control:
   law_overrides:
     ast_tde:
       adaptation: shtessel
+  command_limits:  # body wrench [N, N, N m]; never reached here (docs/reliability.md)
+    max_abs: [500.0, 500.0, 100.0]
+    max_rate: [0.0, 0.0, 0.0]  # 0: no rate limit
 run:
   duration_s: 100.0

@@ -26,5 +26,7 @@ control:
   law_overrides:
     ast_tde:
       adaptation: paper
+  command_limits:  # the paper has no actuator limits: its divergence is shown unclipped
+    max_abs: [1.0e9, 1.0e9, 1.0e9]
 run:
   duration_s: 100.0

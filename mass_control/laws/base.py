@@ -82,6 +82,10 @@ class ControlLaw(ABC):
         v = self.surface.virtual_acceleration(dt_s, eta, eta_dot, reference, k1, k2)
         return self._command(dt_s, eta, eta_dot, v)
 
+    def set_applied_command(self, u_applied: Vec3) -> None:  # noqa: B027 (optional hook)
+        """Tell the law the earth-frame command really applied after the last :meth:`step`
+        (e.g. saturated). Laws without memory of their command ignore it."""
+
     @abstractmethod
     def _start_history(self, eta: Vec3, eta_dot: Vec3) -> None:
         """Set up whatever history the law needs before its first sample."""
