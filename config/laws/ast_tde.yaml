@@ -11,6 +11,7 @@
     theta: [0.3, 0.3, 0.3]
     eps: [0.3, 0.3, 0.3]
     L: 0.001
+    mbar_scaling: interval  # Mbar h_k / L at interval h_k (docs/decisions.md)
     adaptation: shtessel
     mu: [0.5, 0.5, 0.5]
     k1_min: [0.01, 0.01, 0.01]

@@ -7,3 +7,4 @@
     k2: [1.0, 0.5, 1.0]
     Mbar: [0.07, 0.1, 0.06]
     L: 0.001
+    mbar_scaling: interval  # Mbar h_k / L at interval h_k (docs/decisions.md)

@@ -21,6 +21,7 @@ from mass_sim.validation import (
 
 Vector = tuple[float, float, float]
 ADAPTATION_RULES = ("shtessel", "paper")
+MBAR_SCALINGS = ("interval", "constant")
 
 
 def _vector(mapping: Mapping[str, Any], name: str, law: str, **rule: Any) -> Vector:
@@ -94,13 +95,17 @@ class StTdeParameters(FixedGainParameters):
 
     law: ClassVar[str] = "st_tde"
     Mbar: Vector
+    mbar_scaling: str
+
+    @classmethod
+    def optional_defaults(cls) -> dict[str, Any]:
+        """Mbar follows the sample interval unless told otherwise (laws/tde.py)."""
+        return {**super().optional_defaults(), "mbar_scaling": "interval"}
 
     @classmethod
     def validate(cls, name: str, mapping: Mapping[str, Any], law: str) -> Any:
         """Mbar must be > 0 on every axis."""
-        if name == "Mbar":
-            return _vector(mapping, name, law, strictly_positive=True)
-        return super().validate(name, mapping, law)
+        return _validate_tde(name, mapping, law) or super().validate(name, mapping, law)
 
 
 @dataclass(frozen=True)
@@ -109,6 +114,7 @@ class AstTdeParameters(LawParameters):
 
     law: ClassVar[str] = "ast_tde"
     Mbar: Vector
+    mbar_scaling: str
     phi: Vector
     theta: Vector
     eps: Vector
@@ -122,19 +128,32 @@ class AstTdeParameters(LawParameters):
     def optional_defaults(cls) -> dict[str, Any]:
         """Shtessel et al. (2010) defaults from docs/model-and-laws.md."""
         return {**super().optional_defaults(), "adaptation": "shtessel",
+                "mbar_scaling": "interval",
                 "mu": [0.5] * 3, "k1_min": [0.01] * 3, "eta_m": [0.1] * 3,
                 "k1_initial": [0.0] * 3}
 
     @classmethod
     def validate(cls, name: str, mapping: Mapping[str, Any], law: str) -> Any:
         """Positive Mbar, phi, theta, eps, eta_m; non-negative mu, k1_min, k1_initial."""
-        if name in ("Mbar", "phi", "theta", "eps", "eta_m"):
+        tde = _validate_tde(name, mapping, law)
+        if tde is not None:
+            return tde
+        if name in ("phi", "theta", "eps", "eta_m"):
             return _vector(mapping, name, law, strictly_positive=True)
         if name in ("mu", "k1_min", "k1_initial"):
             return _vector(mapping, name, law, minimum=0.0)
         if name == "adaptation":
             return one_of(mapping[name], f"{law}.adaptation", ADAPTATION_RULES)
         return super().validate(name, mapping, law)
+
+
+def _validate_tde(name: str, mapping: Mapping[str, Any], law: str) -> Any:
+    """The TDE fields (Mbar > 0 per axis, mbar_scaling), or None for any other field."""
+    if name == "Mbar":
+        return _vector(mapping, name, law, strictly_positive=True)
+    if name == "mbar_scaling":
+        return one_of(mapping[name], f"{law}.mbar_scaling", MBAR_SCALINGS)
+    return None
 
 
 PARAMETER_CLASSES: dict[str, type[LawParameters]] = {

@@ -6,6 +6,12 @@ eta_ddot_hat_k = second divided difference of eta_k, eta_{k-1}, eta_{k-2} (Eq. 1
 U_k = Mbar v_k + N_k + P~_k                                          (Eq. 14)
     = U_{k-1} + Mbar (v_k - eta_ddot_hat_k) + N_k - N_{k-1}          (Eq. 15)
 
+Sample intervals (docs/decisions.md, "TDE at other sample rates"): with
+``mbar_scaling: interval`` (the default) the Mbar of sample k is Mbar h_k / L, h_k = t_k -
+t_{k-1} from the stamps. The TDE loop then keeps the time constant L M / Mbar the paper
+tuned at L = 1 ms whatever the odometry rate (at h_k = L it is the paper's Mbar exactly);
+``constant`` keeps Mbar, which makes the TDE ten times slower at 100 Hz and loses tracking.
+
 U_{k-1} is the command that was really applied (:meth:`TimeDelayEstimationLaw.step` stores
 its own output; a caller that limits the command reports the applied one with
 :meth:`TimeDelayEstimationLaw.set_applied_command`).
@@ -27,7 +33,8 @@ class TimeDelayEstimationLaw(ControlLaw):
     def __init__(self, params: StTdeParameters | AstTdeParameters, model: ShipModel,
                  gains: FixedGains | AdaptiveGains) -> None:
         super().__init__(params, model, gains)
-        self.mbar = params.Mbar
+        self.mbar = params.Mbar  # of the last sample (scaled by h_k / L under "interval")
+        self._scale_with_interval = params.mbar_scaling == "interval"
         self._reset_history()
 
     def _reset_history(self) -> None:
@@ -57,7 +64,8 @@ class TimeDelayEstimationLaw(ControlLaw):
         self._u_1 = u_applied
 
     def perturbation(self, eta: Vec3, eta_dot: Vec3, eta_ddot: Vec3, u_applied: Vec3) -> Vec3:
-        """The true P of Eq. 4, U - Mbar eta_ddot - N, from the real acceleration ``eta_ddot``.
+        """The true P of Eq. 4, U - Mbar eta_ddot - N (Mbar of the last sample), from the real
+        acceleration ``eta_ddot``.
 
         This is what P~ estimates (one sample late); a simulator that knows eta_ddot uses it to
         check the estimate.
@@ -67,6 +75,9 @@ class TimeDelayEstimationLaw(ControlLaw):
 
     def _command(self, dt_s: float, eta: Vec3, eta_dot: Vec3, v: Vec3) -> Vec3:
         h_0, h_1 = dt_s, self._h_1
+        if self._scale_with_interval:
+            ratio = h_0 / self.params.L
+            self.mbar = tuple(m * ratio for m in self.params.Mbar)
         acc_hat = tuple(
             2.0 * ((e0 - e1) / h_0 - (e1 - e2) / h_1) / (h_0 + h_1)
             for e0, e1, e2 in zip(eta, self._eta_1, self._eta_2)
