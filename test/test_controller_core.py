@@ -1,0 +1,210 @@
+"""The safety contract in the pure core: output limits, odometry checks, fault and recovery."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from mass_control.command_limits import DEFAULT_LIMITS, CommandLimiter, CommandLimits
+from mass_control.controller_core import ControllerCore
+from mass_control.limited_law import LimitedLaw
+from mass_control.odometry_guard import FAULT, OK, WAITING, OdometryGuard
+from mass_control.reference_horizon import ReferenceHorizon, horizon_points
+from mass_control.scenario import load_scenario
+from mass_control.simulate import simulate_law
+from mass_sim.measurement import (
+    OdometrySample,
+    body_wrench_from_command,
+    command_from_body_wrench,
+    measurement_from_odometry,
+    odometry_from_state,
+)
+from mass_sim.validation import ConfigurationError
+
+MS = 1_000_000
+FRAMES = ("world_ned", "base_link_frd")
+TIMEOUT_NS = 200 * MS
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return load_scenario("paper")
+
+
+# --- limits ---------------------------------------------------------------------------
+
+
+def test_saturation_clips_each_axis_and_counts():
+    limiter = CommandLimiter(CommandLimits((10.0, 20.0, 5.0)))
+    assert limiter.apply(0, (15.0, -25.0, 1.0)) == (10.0, -20.0, 1.0)
+    assert limiter.apply(MS, (1.0, 2.0, 3.0)) == (1.0, 2.0, 3.0)
+    assert limiter.saturated_samples == 1
+
+
+def test_rate_limit_ramps_from_zero_with_the_real_interval():
+    limiter = CommandLimiter(CommandLimits((100.0, 100.0, 100.0), max_rate=(10.0, 0.0, 0.0)))
+    assert limiter.apply(0, (50.0, 50.0, 0.0)) == (0.0, 50.0, 0.0)  # first sample: from zero
+    assert limiter.apply(100 * MS, (50.0, 50.0, 0.0)) == pytest.approx((1.0, 50.0, 0.0))
+    assert limiter.apply(400 * MS, (50.0, 50.0, 0.0)) == pytest.approx((4.0, 50.0, 0.0))
+    assert limiter.apply(500 * MS, (-50.0, 0.0, 0.0)) == pytest.approx((3.0, 0.0, 0.0))
+    limiter.reset()
+    assert limiter.apply(600 * MS, (50.0, 50.0, 0.0))[0] == 0.0
+
+
+@pytest.mark.parametrize(("limits", "message"), [
+    ({"max_abs": (0.0, 1.0, 1.0)}, "max_abs"),
+    ({"max_abs": (1.0, math.inf, 1.0)}, "max_abs"),
+    ({"max_abs": (1.0, 1.0, 1.0), "max_rate": (-1.0, 0.0, 0.0)}, "max_rate"),
+])
+def test_bad_limits_are_refused(limits, message):
+    with pytest.raises(ConfigurationError, match=message):
+        CommandLimits(**limits)
+
+
+def test_default_limits_never_act_in_the_paper_scenario(paper):
+    """So the paper's numbers are the unlimited law's (docs/reliability.md)."""
+    for law in ("cst", "st_tde", "ast_tde"):
+        run = simulate_law(paper, law, duration_s=100.0)
+        tau = [body_wrench_from_command(eta[2], u)
+               for eta, u in zip(run.series.eta.tolist(), run.series.u_earth.tolist())]
+        peak = [max(abs(t[i]) for t in tau) for i in range(3)]
+        assert all(p < 0.7 * m for p, m in zip(peak, DEFAULT_LIMITS.max_abs)), (law, peak)
+
+
+@pytest.mark.parametrize("law", ("st_tde", "ast_tde"))
+def test_saturation_respected_and_tde_told_the_applied_command(paper, law):
+    """A 30 m, 1 rad initial error under 100 N / 10 N m limits: every wrench within them, the
+    TDE estimate still equal to the true perturbation (it is built on the applied command;
+    built on the unlimited one it is off by 1e4 N and the ship misses the track), and the
+    ship on the reference after 60 s."""
+    limits = CommandLimits((100.0, 100.0, 10.0))
+    scenario = dataclasses.replace(paper, command_limits=limits, plant=dataclasses.replace(
+        paper.plant, initial_state=(30.0, -30.0, 1.0, 0.0, 0.0, 0.0)))
+    series = simulate_law(scenario, law, duration_s=60.0).series
+    tau = np.asarray([body_wrench_from_command(eta[2], u)
+                      for eta, u in zip(series.eta.tolist(), series.u_earth.tolist())])
+    assert (np.abs(tau) <= np.asarray(limits.max_abs) * (1 + 1e-12)).all()
+    assert (np.abs(tau) >= np.asarray(limits.max_abs) * (1 - 1e-12)).any(axis=0).all()
+    estimate_error = np.abs(series.tde_estimate[1:] - series.perturbation_true[:-1]).max()
+    assert estimate_error < 0.01
+    final_error = np.abs(series.eta[-1] - series.eta_d[-1])
+    assert (final_error < [0.5, 0.5, 0.05]).all(), final_error
+
+
+def test_limited_law_reports_the_applied_command_to_the_tde(paper):
+    """Ship held still (acc_hat = 0, N = 0): the next TDE estimate is exactly U_{k-1}, which
+    must be the saturated command J(psi) tau_applied, not what the law asked for."""
+    law = paper.make_law("st_tde")
+    limited = LimitedLaw(law, CommandLimits((0.01, 0.01, 0.001)))
+    eta, still = (5.0, 5.0, 0.3), (0.0, 0.0, 0.0)
+    reference = paper.trajectory.sample(0.0)
+    first = limited.step(0, eta, still, reference)
+    assert [abs(t) for t in first] == [0.01, 0.01, 0.001]
+    limited.step(MS, eta, still, reference)
+    assert law.tde_estimate == pytest.approx(command_from_body_wrench(0.3, first), abs=1e-15)
+
+
+# --- the guard ------------------------------------------------------------------------
+
+
+def sample(x=1.0, **fields):
+    values = {"x": x, "y": 2.0, "qx": 0.0, "qy": 0.0, "qz": 0.0, "qw": 1.0, "u": 0.5,
+              "v": 0.0, "r": 0.0}
+    values.update(fields)
+    return OdometrySample(**values)
+
+
+def test_guard_walks_waiting_ok_fault_ok():
+    guard = OdometryGuard(*FRAMES, TIMEOUT_NS)
+    assert guard.state == WAITING
+    assert guard.check(0, *FRAMES, sample()) is None and guard.accept(0, 0) is True
+    assert guard.state == OK
+    assert guard.check(10 * MS, *FRAMES, sample()) is None
+    assert guard.accept(10 * MS, 10 * MS) is False
+    reason = guard.check(20 * MS, *FRAMES, sample(u=math.nan))
+    assert guard.state == FAULT and reason.startswith("non_finite") and "u" in reason
+    assert guard.check(30 * MS, *FRAMES, sample()) is None
+    assert guard.accept(30 * MS, 30 * MS) is True and guard.recoveries == 1
+
+
+@pytest.mark.parametrize("field", ["x", "y", "qx", "qy", "qz", "qw", "u", "v", "r"])
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_every_non_finite_field_is_a_named_fault(field, bad):
+    guard = OdometryGuard(*FRAMES, TIMEOUT_NS)
+    reason = guard.check(0, *FRAMES, sample(**{field: bad}))
+    assert reason == f"non_finite: non-finite {field}" and guard.faults["non_finite"] == 1
+
+
+def test_stamps_must_advance_and_frames_must_match():
+    guard = OdometryGuard(*FRAMES, TIMEOUT_NS)
+    guard.accept(50 * MS, 0)
+    assert guard.check(50 * MS, *FRAMES, sample()).startswith("stamp_backwards")
+    assert guard.check(40 * MS, *FRAMES, sample()).startswith("stamp_backwards")
+    assert guard.check(60 * MS, "map", "base_link", sample()).startswith("wrong_frame")
+    assert guard.faults["stamp_backwards"] == 2 and guard.faults["wrong_frame"] == 1
+
+
+def test_timeout_is_on_the_controller_clock_and_forgets_the_stamp():
+    guard = OdometryGuard(*FRAMES, TIMEOUT_NS)
+    guard.accept(10**18, 0)  # a source on another clock
+    assert guard.poll(TIMEOUT_NS) is False
+    assert guard.poll(TIMEOUT_NS + 1) is True and guard.reason.startswith("odometry_timeout")
+    assert guard.poll(10 * TIMEOUT_NS) is True and guard.faults["odometry_timeout"] == 1
+    assert guard.check(0, *FRAMES, sample()) is None  # a restarted source, clock at 0 again
+    assert guard.accept(0, 11 * TIMEOUT_NS) is True and guard.state == OK
+
+
+def test_a_gap_in_the_stamps_restarts_the_law():
+    guard = OdometryGuard(*FRAMES, TIMEOUT_NS)
+    guard.accept(0, 0)
+    assert guard.accept(TIMEOUT_NS, 1) is False
+    assert guard.accept(2 * TIMEOUT_NS + 1, 2) is True and guard.gaps == 1
+
+
+# --- the core -------------------------------------------------------------------------
+
+
+def core_for(paper, law="ast_tde", limits=DEFAULT_LIMITS):
+    core = ControllerCore(paper.make_law(law), limits, OdometryGuard(*FRAMES, TIMEOUT_NS))
+    core.horizon = ReferenceHorizon(horizon_points(paper.trajectory, 0, 100 * MS, 200))
+    return core
+
+
+def states(paper, law, seconds=3.0):
+    run = simulate_law(paper, law, duration_s=seconds)
+    return [tuple(eta) + tuple(eta_dot)
+            for eta, eta_dot in zip(run.series.eta.tolist(), run.series.eta_dot.tolist())]
+
+
+@pytest.mark.parametrize("law", ("cst", "st_tde", "ast_tde"))
+def test_core_gives_the_offline_wrench_and_recovers_without_a_jump(paper, law):
+    """Offline states in, 1 kHz: the core's wrench is the law's; a NaN burst is answered with
+    zero; the first wrench after it is what a freshly started law gives for that sample."""
+    core, trajectory = core_for(paper, law), paper.trajectory
+    recorded = states(paper, law)
+    for k in range(1000):
+        answer = core.on_odometry(k * MS, *FRAMES, odometry_from_state(recorded[k]), k * MS)
+        assert answer.fault is None and all(math.isfinite(t) for t in answer.tau_body)
+    for k in range(1000, 1050):
+        answer = core.on_odometry(k * MS, *FRAMES, sample(x=math.nan), k * MS)
+        assert answer.tau_body == (0.0, 0.0, 0.0) and answer.fault.startswith("non_finite")
+    answer = core.on_odometry(1050 * MS, *FRAMES, odometry_from_state(recorded[1050]),
+                              1050 * MS)
+    fresh = paper.make_law(law)
+    eta, eta_dot = measurement_from_odometry(odometry_from_state(recorded[1050]), None)
+    expected = body_wrench_from_command(eta[2], fresh.step(1050 * MS, eta, eta_dot,
+                                                           trajectory.sample(1.05)))
+    assert answer.fault is None and answer.tau_body == pytest.approx(expected, rel=1e-9)
+    assert core.guard.recoveries == 1
+
+
+def test_core_waits_for_a_reference_then_faults_when_it_runs_out(paper):
+    core = core_for(paper)
+    horizon, core.horizon = core.horizon, None
+    assert core.on_odometry(0, *FRAMES, sample(), 0) is None  # start-up: nothing to answer
+    assert core.guard.state == WAITING and core.no_reference == 1
+    core.horizon = horizon
+    assert core.on_odometry(MS, *FRAMES, sample(), MS).fault is None
+    late = core.on_odometry(10**12, *FRAMES, sample(), 2 * MS)
+    assert late.tau_body == (0.0, 0.0, 0.0) and late.fault.startswith("no_reference")
