@@ -6,6 +6,11 @@ topics ``controller/sliding_surface``, ``controller/gains/k1``, ``controller/gai
 for the TDE laws, ``controller/tde_estimate`` (earth frame). One law step per odometry
 message, with the message stamps as the only time base. Commands are published only while
 the node is active; ``autostart:=true`` configures and activates it at start-up.
+
+Safety contract (docs/reliability.md), all in :class:`ControllerCore`: bad odometry is
+answered with a zero wrench, no valid odometry for ``odom_timeout`` (own steady clock) makes
+it publish zero wrenches (stamped with its ROS clock) at 50 Hz, the wrench is saturated and
+rate limited, and every fault and recovery is published on ``/diagnostics`` at once.
 """
 
 from __future__ import annotations
@@ -24,21 +29,29 @@ from rclpy.signals import SignalHandlerGuardCondition
 from rclpy.subscription import Subscription
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from mass_control.laws import LAW_NAMES, ControlLaw, make_law
+from mass_control.command_limits import DEFAULT_LIMITS, ZERO, CommandLimits
+from mass_control.controller_core import Answer, ControllerCore
+from mass_control.laws import LAW_NAMES, make_law
+from mass_control.odometry_guard import FAULT, OK, OdometryGuard
 from mass_control.reference_horizon import ReferenceHorizon
 from mass_control.ros.cdr import StampedEncoder, decode_odometry, encode_vector3, encode_wrench
-from mass_control.ros.diagnostics import OK, WARN, diagnostic_array
+from mass_control.ros.diagnostics import ERROR, WARN, diagnostic_array
+from mass_control.ros.diagnostics import OK as LEVEL_OK
 from mass_control.ros.messages import reference_points
 from mass_control.ros.node_main import run_node
 from mass_control.ros.parameters import ParameterSpec, declare_parameters
-from mass_control.ros.qos import CONTROL_QOS, REFERENCE_QOS
+from mass_control.ros.qos import CONTROL_QOS, REFERENCE_QOS, control_qos
 from mass_control.scenario import law_parameters
 from mass_sim.config_files import config_file
-from mass_sim.measurement import body_wrench_from_command, measurement_from_odometry
 from mass_sim.model import CORIOLIS_FORMS, ShipModel
 from mass_sim.vessel import VesselParameters
 
 SERVICE_PERIOD_S = 0.02  # lifecycle/parameter services, timers and the reference: 50 Hz
+SATURATION_NAMES = ("max_force_x", "max_force_y", "max_torque_z")
+RATE_LIMIT_NAMES = ("max_force_rate_x", "max_force_rate_y", "max_torque_rate_z")
+AXES = ("surge force X", "sway force Y", "yaw moment N")
+UNITS = ("N", "N", "N m")
+NANOSECONDS = 1_000_000_000
 
 
 def common_parameters() -> list[ParameterSpec]:
@@ -53,7 +66,25 @@ def common_parameters() -> list[ParameterSpec]:
         ParameterSpec("child_frame_id", "base_link_frd", "expected body frame (wrench frame)",
                       kind="str"),
         ParameterSpec("autostart", False, "configure and activate at start-up", kind="bool"),
+        ParameterSpec("odom_timeout", 0.5, "no valid odometry for this long [s] (own steady "
+                      "clock): fault, zero wrench; also the stamp gap that restarts the law",
+                      strictly_positive=True),
+        ParameterSpec("odom_queue_depth", 10, "odometry subscription depth (keep last); raise "
+                      "it when replaying faster than the controller keeps up", kind="int",
+                      minimum=1),
+        *(ParameterSpec(name, default, f"saturation of {axis} [{unit}]",
+                        strictly_positive=True)
+          for name, default, axis, unit in zip(
+              SATURATION_NAMES, DEFAULT_LIMITS.max_abs, AXES, UNITS)),
+        *(ParameterSpec(name, 0.0, f"rate limit of {axis} [{unit}/s] (0: none)", minimum=0.0)
+          for name, axis, unit in zip(RATE_LIMIT_NAMES, AXES, UNITS)),
     ]
+
+
+def command_limits(params: dict[str, Any]) -> CommandLimits:
+    """The output limits from the node's parameters."""
+    return CommandLimits(tuple(params[name] for name in SATURATION_NAMES),
+                         tuple(params[name] for name in RATE_LIMIT_NAMES))
 
 
 def law_parameter_specs(law: str) -> list[ParameterSpec]:
@@ -79,12 +110,14 @@ class ControllerNode(LifecycleNode):
         self.params = declare_parameters(self, common_parameters())
         gains = declare_parameters(self, law_parameter_specs(law_name))
         vessel = VesselParameters.from_yaml(config_file("vessels", self.params["vessel"]))
-        self.law: ControlLaw = make_law(law_name, {**gains, "law": law_name},
-                                        ShipModel(vessel, self.params["coriolis"]))
-        self.horizon: ReferenceHorizon | None = None
-        self.previous_yaw: float | None = None
-        self.counters = {"odometry": 0, "commands": 0, "no_reference": 0, "wrong_frame": 0,
-                         "bad_message": 0, "bad_reference": 0, "stale_stamp": 0}
+        law = make_law(law_name, {**gains, "law": law_name},
+                       ShipModel(vessel, self.params["coriolis"]))
+        self.core = ControllerCore(law, command_limits(self.params), OdometryGuard(
+            self.params["frame_id"], self.params["child_frame_id"],
+            round(self.params["odom_timeout"] * NANOSECONDS)))
+        self.counters = {"odometry": 0, "commands": 0, "zero_commands": 0, "bad_message": 0,
+                         "bad_reference": 0, "wrong_frame_reference": 0}
+        self._reported_state = self.core.guard.state
         self._wrench_encoder = StampedEncoder(self.params["child_frame_id"], 6)
         self._vector_encoder = StampedEncoder(self.params["frame_id"], 3)
         self._outputs: dict[str, Any] = {}
@@ -102,13 +135,14 @@ class ControllerNode(LifecycleNode):
         topics = {"wrench": ("wrench", WrenchStamped), "s": ("controller/sliding_surface",
                   Vector3Stamped), "k1": ("controller/gains/k1", Vector3Stamped),
                   "k2": ("controller/gains/k2", Vector3Stamped)}
-        if self.law.tde_estimate is not None:
+        if self.core.law.tde_estimate is not None:
             topics["tde"] = ("controller/tde_estimate", Vector3Stamped)
         self._outputs = {key: self.create_lifecycle_publisher(kind, topic, CONTROL_QOS)
                             for key, (topic, kind) in topics.items()}
         self._diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.odometry_subscription = self.create_subscription(
-            Odometry, "odom", self.on_odometry, CONTROL_QOS, raw=True)
+            Odometry, "odom", self.on_odometry, control_qos(self.params["odom_queue_depth"]),
+            raw=True)
         self._inputs = [self.odometry_subscription, self.create_subscription(
             MultiDOFJointTrajectory, "reference", self.on_reference, REFERENCE_QOS)]
         self._report_timer = self.create_timer(1.0, self.report)
@@ -116,8 +150,7 @@ class ControllerNode(LifecycleNode):
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         """Start from a clean law state at the next odometry."""
-        self.law.reset()
-        self.previous_yaw = None
+        self.core.restart()
         return super().on_activate(state)
 
     def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
@@ -141,10 +174,10 @@ class ControllerNode(LifecycleNode):
     def on_reference(self, message: MultiDOFJointTrajectory) -> None:
         """Keep the newest horizon."""
         if message.header.frame_id != self.params["frame_id"]:
-            self.counters["wrong_frame"] += 1
+            self.counters["wrong_frame_reference"] += 1
             return
         try:
-            self.horizon = ReferenceHorizon(reference_points(message))
+            self.core.horizon = ReferenceHorizon(reference_points(message))
         except ValueError:
             self.counters["bad_reference"] += 1
 
@@ -161,40 +194,64 @@ class ControllerNode(LifecycleNode):
         except ValueError:
             self.counters["bad_message"] += 1
             return
-        if frame_id != self.params["frame_id"] or child_frame_id != self.params["child_frame_id"]:
-            self.counters["wrong_frame"] += 1
+        answer = self.core.on_odometry(stamp_ns, frame_id, child_frame_id, sample,
+                                       time.monotonic_ns())
+        if answer is not None:
+            self.publish(answer)
+        self.report_transition()
+
+    def publish(self, answer: Answer) -> None:
+        """The wrench, and the law's signals with it when it is not a fault answer."""
+        publishers, stamp_ns = self._outputs, answer.stamp_ns
+        publishers["wrench"].publish(encode_wrench(self._wrench_encoder, stamp_ns,
+                                                   answer.tau_body))
+        if answer.fault is not None:
+            self.counters["zero_commands"] += 1
             return
-        eta, eta_dot = measurement_from_odometry(sample, self.previous_yaw)
-        reference = None if self.horizon is None else self.horizon.sample(stamp_ns, eta[2])
-        if reference is None:
-            self.counters["no_reference"] += 1
-            return
-        try:
-            u_earth = self.law.step(stamp_ns, eta, eta_dot, reference)
-        except ValueError:
-            self.counters["stale_stamp"] += 1
-            return
-        self.previous_yaw = eta[2]
-        tau = body_wrench_from_command(eta[2], u_earth)
-        publishers, vector = self._outputs, self._vector_encoder
-        publishers["wrench"].publish(encode_wrench(self._wrench_encoder, stamp_ns, tau))
-        k1, k2 = self.law.gains
-        publishers["s"].publish(encode_vector3(vector, stamp_ns, self.law.sliding_surface))
+        law, vector = self.core.law, self._vector_encoder
+        k1, k2 = law.gains
+        publishers["s"].publish(encode_vector3(vector, stamp_ns, law.sliding_surface))
         publishers["k1"].publish(encode_vector3(vector, stamp_ns, k1))
         publishers["k2"].publish(encode_vector3(vector, stamp_ns, k2))
         if "tde" in publishers:
-            publishers["tde"].publish(encode_vector3(vector, stamp_ns, self.law.tde_estimate))
+            publishers["tde"].publish(encode_vector3(vector, stamp_ns, law.tde_estimate))
         self.counters["commands"] += 1
 
+    def watchdog(self) -> None:
+        """Odometry timed out: zero wrench, stamped with this node's ROS clock."""
+        if self._outputs and self._outputs["wrench"].is_activated \
+                and self.core.guard.poll(time.monotonic_ns()):
+            self.publish(Answer(self.get_clock().now().nanoseconds, ZERO,
+                                self.core.guard.reason))
+        self.report_transition()
+
+    def report_transition(self) -> None:
+        """Publish /diagnostics at once when the state changed (fault, recovery)."""
+        if self.core.guard.state != self._reported_state:
+            self._reported_state = self.core.guard.state
+            self.report()
+
     def report(self) -> None:
-        """/diagnostics about once a second."""
-        problems = sum(value for key, value in self.counters.items()
-                       if key not in ("odometry", "commands"))
-        active = bool(self._outputs) and self._outputs["wrench"].is_activated
+        """/diagnostics: about once a second and at every fault and recovery."""
+        if not self._outputs:
+            return
+        guard, active = self.core.guard, self._outputs["wrench"].is_activated
+        if not active:
+            level, message = WARN, "inactive"
+        elif guard.state == FAULT:
+            level, message = ERROR, f"fault: {guard.reason}; zero wrench"
+        elif guard.state == OK:
+            level, message = LEVEL_OK, "active"
+        else:
+            level, message = WARN, "active, waiting for odometry and reference"
+        values = {"law": self.core.law.name, "active": active, "state": guard.state,
+                  "last_fault": guard.reason or "", "recoveries": guard.recoveries,
+                  "gaps": guard.gaps, "no_reference": self.core.no_reference,
+                  "saturated_samples": self.core.saturated_samples, **self.counters,
+                  **{f"fault_{kind}": count for kind, count in guard.faults.items()}}
         self._diagnostics.publish(diagnostic_array(
             self.get_clock().now().nanoseconds, "mass_control: controller", self.get_name(),
-            OK if problems == 0 else WARN, "active" if active else "inactive",
-            {"law": self.law.name, "active": active, **self.counters}))
+            level, message, values))
 
 
 def spin_controller(node: ControllerNode) -> None:
@@ -227,6 +284,7 @@ def spin_controller(node: ControllerNode) -> None:
         now_ns = time.monotonic_ns()
         if now_ns >= next_service_ns:
             executor.spin_once(timeout_sec=0.0)
+            node.watchdog()
             next_service_ns = now_ns + round(SERVICE_PERIOD_S * 1e9)
 
 

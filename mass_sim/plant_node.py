@@ -1,11 +1,14 @@
 """``plant``: the simulated ship as a ROS 2 node (docs/nodes.md).
 
-Publishes ``odom`` (nav_msgs/Odometry) every step, ``plant/disturbance`` (the true U_d,
-earth frame) and ``/diagnostics``; subscribes ``wrench`` (body frame). Modes:
+Integrates at ``rate_hz`` and publishes ``odom`` (nav_msgs/Odometry) and
+``plant/disturbance`` (the true U_d, earth frame) every ``rate_hz / odometry_rate_hz`` steps
+(every step by default; e.g. 50 Hz odometry from a 1 kHz plant, like an INS), and
+``/diagnostics``; subscribes ``wrench`` (body frame, held between samples). Modes:
 
-- ``lockstep``: publishes ``/clock`` and the odometry of step k, waits for the wrench
-  stamped t_k (up to ``lockstep_timeout`` of wall time; then the step is counted as a fault
-  and the held command is applied), integrates, repeats. Same numbers as ``simulate``.
+- ``lockstep``: publishes ``/clock`` every step and the odometry of a sampled step k, waits
+  for the wrench stamped t_k (up to ``lockstep_timeout`` of wall time; then the step is
+  counted as a fault and the held command is applied), integrates, repeats. Same numbers as
+  ``simulate`` with the same sample schedule.
 - ``realtime``: a wall-clock loop at ``rate_hz`` with absolute deadlines; each step applies
   the latest valid wrench (zero-order hold, zero after ``wrench_timeout``).
 
@@ -43,6 +46,7 @@ from mass_sim.command_hold import CommandHold
 from mass_sim.config_files import config_file, load_yaml_mapping
 from mass_sim.measurement import command_from_body_wrench, odometry_from_state
 from mass_sim.scenario import plant_scenario_from_mapping
+from mass_sim.validation import ConfigurationError
 
 NANOSECONDS = 1_000_000_000
 MODES = ("realtime", "lockstep")
@@ -58,8 +62,10 @@ def plant_parameters(default_rate_hz: float, initial_state: tuple[float, ...] = 
                       "velocity [m/s, m/s, rad/s]", kind="float3"),
         ParameterSpec("mode", "lockstep", "realtime: wall-clock loop; lockstep: wait for the "
                       "wrench of every step and publish /clock", kind="str", choices=MODES),
-        ParameterSpec("rate_hz", default_rate_hz, "integration and odometry rate [Hz]",
+        ParameterSpec("rate_hz", default_rate_hz, "integration rate [Hz]",
                       strictly_positive=True),
+        ParameterSpec("odometry_rate_hz", 0.0, "odometry rate [Hz]; must divide rate_hz "
+                      "(0: every integration step)", minimum=0.0),
         ParameterSpec("duration", 0.0, "simulated time [s] after which the node exits "
                       "cleanly (0: run until stopped)", minimum=0.0),
         ParameterSpec("start_time", 0.0, "realtime: ROS time [s] of the first sample "
@@ -84,6 +90,21 @@ def plant_parameters(default_rate_hz: float, initial_state: tuple[float, ...] = 
     ]
 
 
+def odometry_decimation(params: dict) -> int:
+    """Integration steps per odometry sample, checked: it must be a whole number and the
+    wrench timeout must outlast one odometry period."""
+    rate_hz, odometry_hz = params["rate_hz"], params["odometry_rate_hz"] or params["rate_hz"]
+    every = round(rate_hz / odometry_hz)
+    if every < 1 or abs(every * odometry_hz - rate_hz) > 1e-9 * rate_hz:
+        raise ConfigurationError(f"parameter 'plant.odometry_rate_hz' must divide rate_hz = "
+                                 f"{rate_hz:g} Hz into whole steps, got {odometry_hz:g}")
+    if params["wrench_timeout"] <= 1.0 / odometry_hz:
+        raise ConfigurationError(f"parameter 'plant.wrench_timeout' must exceed one odometry "
+                                 f"period ({1.0 / odometry_hz:g} s), got "
+                                 f"{params['wrench_timeout']:g}")
+    return every
+
+
 class PlantNode(Node):
     """The ship model behind the odometry/wrench contract."""
 
@@ -99,11 +120,12 @@ class PlantNode(Node):
                                                                 scenario.initial_state))
         self.dt_ns = round(NANOSECONDS / self.params["rate_hz"])
         self.dt_s = self.dt_ns / NANOSECONDS
+        self.odometry_every = odometry_decimation(self.params)
         self.plant = scenario.build_plant()
         self.state = self.params["initial_eta"] + self.params["initial_eta_dot"]
         self.hold = CommandHold(round(self.params["wrench_timeout"] * NANOSECONDS))
         self.inbox: list[bytes] = []
-        self.counters = {"steps": 0, "same_step": 0, "late": 0, "missed": 0,
+        self.counters = {"steps": 0, "samples": 0, "same_step": 0, "late": 0, "missed": 0,
                          "lockstep_timeouts": 0, "bad_messages": 0}
         self.lateness_ns: list[int] = []  # realtime: wake-up after each absolute deadline
         self._wall_started = time.monotonic()
@@ -124,10 +146,17 @@ class PlantNode(Node):
 
     # --- one step ----------------------------------------------------------------------
 
+    def is_sampled(self, step: int) -> bool:
+        """Whether step ``step`` publishes odometry."""
+        return step % self.odometry_every == 0
+
     def publish_sample(self, step: int, stamp_ns: int) -> None:
-        """Odometry (and /clock in lockstep) of the current state at ``stamp_ns``."""
+        """/clock in lockstep; odometry and disturbance at the sampled steps."""
         if self.clock_publisher is not None:
             self.clock_publisher.publish(encode_clock(stamp_ns))
+        if not self.is_sampled(step):
+            return
+        self.counters["samples"] += 1
         self.odom_publisher.publish(self._odometry.encode(stamp_ns,
                                                           odometry_from_state(self.state)))
         state = self.state
@@ -183,7 +212,7 @@ class PlantNode(Node):
         level = OK if faults == 0 else (WARN if counters["lockstep_timeouts"] == 0 else ERROR)
         message = "running" if faults == 0 else "faults counted (see values)"
         values = {"mode": self.params["mode"], **counters,
-                  "same_step_fraction": counters["same_step"] / max(counters["steps"], 1),
+                  "same_step_fraction": counters["same_step"] / max(counters["samples"], 1),
                   "non_finite_wrenches": hold.rejected_non_finite,
                   "wrench_timeouts": hold.timeouts}
         self.diagnostics_publisher.publish(diagnostic_array(
@@ -208,7 +237,8 @@ class PlantNode(Node):
             if step == 0:
                 if not self._wait_for_first_wrench():
                     return 0 if not self.context.ok() else 1
-            elif not self.wait_for_wrench(stamp_ns, self.params["lockstep_timeout"]):
+            elif self.is_sampled(step) and not self.wait_for_wrench(
+                    stamp_ns, self.params["lockstep_timeout"]):
                 if not self.context.ok():
                     break
                 self.counters["lockstep_timeouts"] += 1
@@ -235,6 +265,7 @@ class PlantNode(Node):
                 self.get_logger().error(f"lockstep: no wrench answered the first odometry within "
                                         f"{self.params['startup_timeout']} s; exiting")
                 return False
+            self.counters["samples"] -= 1  # the same sample again
             self.publish_sample(0, 0)
             self.executor_for_services.spin_once(timeout_sec=0.0)
         return True
@@ -304,7 +335,8 @@ class PlantNode(Node):
         wall_s = time.monotonic() - self._wall_started
         steps = self.counters["steps"]
         summary = {"mode": self.params["mode"], **self.counters,
-                   "same_step_fraction": self.counters["same_step"] / max(steps, 1),
+                   "same_step_fraction": self.counters["same_step"] / max(
+                       self.counters["samples"], 1),
                    "non_finite_wrenches": self.hold.rejected_non_finite,
                    "wrench_timeouts": self.hold.timeouts, "wall_s": wall_s,
                    "steps_per_wall_s": steps / wall_s if wall_s > 0 else 0.0}
