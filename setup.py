@@ -74,6 +74,8 @@ setup(
             'evaluate = mass_control.evaluate:main',
             'sil = mass_control.sil:main',
             'replay = mass_control.replay:main',
+            'vessel_bridge = mass_control.vessel_bridge_node:main',
+            'fake_vessel = mass_control.bridge.fake_vessel:main',
         ],
     },
 )

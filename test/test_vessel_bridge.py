@@ -1,0 +1,257 @@
+"""vessel_bridge over real UDP and DDS: what reaches the controller, and the closed loop.
+
+The test plays the vessel with a UdpLink of its own (malformed-datagram classes), or runs
+fake_vessel (the closed loop fake_vessel <-UDP-> vessel_bridge <-DDS-> controller).
+"""
+
+import json
+import math
+import socket
+import time
+import zlib
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from ros_harness import TopicRecorder
+
+from mass_control.bridge.protocol import (
+    FLAG_ENU_FLU,
+    HEADER,
+    MAGIC,
+    STATE_PAYLOAD,
+    TRAILER,
+    VERSION,
+    Command,
+    Kind,
+    State,
+    encode_state,
+)
+from mass_control.bridge.udp_link import UdpLink
+from mass_control.reference import CircleTrajectory
+from mass_control.ros.messages import ns_from_time, odometry_sample
+from mass_sim.measurement import measurement_from_odometry
+
+KEEP_ALL = QoSProfile(depth=20000, reliability=ReliabilityPolicy.RELIABLE)
+MS = 1_000_000
+
+
+def free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def bridge_status(recorder):
+    for array in reversed(recorder.messages["/diagnostics"]):
+        for status in array.status:
+            if status.name == "mass_control: vessel_bridge":
+                return status.message, {kv.key: kv.value for kv in status.values}
+    return None, {}
+
+
+def raw_state(sequence, stamp_ns, values, flags=0):
+    """A STATE with any payload (NaN included) and a valid checksum."""
+    body = HEADER.pack(MAGIC, VERSION, Kind.STATE, flags, sequence, stamp_ns)
+    body += STATE_PAYLOAD.pack(*values)
+    return body + TRAILER.pack(zlib.crc32(body))
+
+
+def with_crc(body):
+    return body + TRAILER.pack(zlib.crc32(body))
+
+
+def malformed_datagrams(sequence):
+    """(counter, datagram) for each class the bridge must drop, all from the vessel's port."""
+    good = encode_state(sequence, 0, State(1.0, 2.0, 0.1, 0.5, 0.0, 0.0))
+    header = bytearray(good[:-4])
+    wrong_version, wrong_kind, wrong_flags = bytearray(header), bytearray(header), \
+        bytearray(header)
+    wrong_version[4], wrong_kind[5] = 9, 7
+    wrong_flags[6] = 0x02
+    flipped = bytearray(good)
+    flipped[30] ^= 0x10
+    return [
+        ("link_truncated", good[:40]),
+        ("link_oversized", bytes(600)),
+        ("link_bad_magic", with_crc(b"XXXX" + bytes(header[4:]))),
+        ("link_bad_version", with_crc(bytes(wrong_version))),
+        ("link_bad_kind", with_crc(bytes(wrong_kind))),
+        ("link_bad_length", with_crc(bytes(header) + b"\x00" * 8)),
+        ("link_bad_checksum", bytes(flipped)),
+        ("link_bad_flags", with_crc(bytes(wrong_flags))),
+        ("link_non_finite", raw_state(sequence, 0, (math.nan, 0.0, 0.0, 0.0, 0.0, 0.0))),
+    ]
+
+
+def test_bad_datagrams_are_counted_and_never_published(nodes, domain_id):
+    bridge_port, vessel_port = free_port(), free_port()
+    recorder = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL),
+                                         "/diagnostics": (DiagnosticArray, KEEP_ALL)})
+    vessel = UdpLink(("127.0.0.1", vessel_port), ("127.0.0.1", bridge_port),
+                     timeout_ns=10**9)
+    stranger = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    publisher = recorder.node.create_publisher(WrenchStamped, "wrench", KEEP_ALL)
+    try:
+        nodes.start("bridge", "vessel_bridge", "--ros-args", "-p", f"bind_port:={bridge_port}",
+                    "-p", f"vessel_port:={vessel_port}", "-p", "link_timeout:=2.0")
+        recorder.wait_for_publishers("odom", 1, timeout=30)
+        base_ns = 5_000 * 10**9
+        sent = []
+
+        def send_good(k):
+            state = State(float(k), -float(k), 0.1 * k, 0.5, 0.0, 0.01)
+            vessel.send(encode_state(vessel.next_sequence(), base_ns + k * 10 * MS, state))
+            sent.append(state)
+            time.sleep(0.01)
+
+        for k in range(5):
+            send_good(k)
+        replay = encode_state(1, base_ns + 999 * MS, State(9.0, 9.0, 0.0, 0.0, 0.0, 0.0))
+        for _, datagram in malformed_datagrams(vessel.next_sequence()):
+            vessel.send(datagram)
+        vessel.send(replay)
+        vessel.send(encode_state(vessel.next_sequence(), base_ns + 60 * MS,  # wrong frames
+                                 State(7.0, 7.0, 0.0, 0.0, 0.0, 0.0), FLAG_ENU_FLU))
+        stranger.sendto(encode_state(10**6, base_ns, State(8.0, 8.0, 0.0, 0.0, 0.0, 0.0)),
+                        ("127.0.0.1", bridge_port))
+        for k in range(5, 8):
+            send_good(k)
+        odometry = recorder.wait_for("odom", 8, timeout=10)
+        time.sleep(0.3)
+        # Wrenches back: a NaN one is not forwarded, a valid one echoes the vessel stamp.
+        stamp = odometry[-1].header.stamp
+        nan_wrench = WrenchStamped()
+        nan_wrench.header.stamp, nan_wrench.header.frame_id = stamp, "base_link_frd"
+        nan_wrench.wrench.force.x = math.nan
+        good_wrench = WrenchStamped()
+        good_wrench.header.stamp, good_wrench.header.frame_id = stamp, "base_link_frd"
+        good_wrench.wrench.force.x, good_wrench.wrench.torque.z = 12.5, -1.5
+        publisher.publish(nan_wrench)
+        publisher.publish(good_wrench)
+        commands = []
+        deadline = time.monotonic() + 10
+        while not commands and time.monotonic() < deadline:
+            commands = [d for d in vessel.receive(time.monotonic_ns()) if d.kind == Kind.COMMAND]
+            time.sleep(0.02)
+        deadline = time.monotonic() + 5
+        while "non_finite_wrenches" not in bridge_status(recorder)[1] \
+                or bridge_status(recorder)[1]["commands_sent"] == "0":
+            assert time.monotonic() < deadline, bridge_status(recorder)
+            time.sleep(0.1)
+        time.sleep(1.2)  # one more report with everything counted
+        message, values = bridge_status(recorder)
+    finally:
+        vessel.close()
+        stranger.close()
+        recorder.close()
+    assert len(odometry) == 8, [o.pose.pose.position.x for o in odometry]
+    xs = [o.pose.pose.position.x for o in odometry]
+    assert xs == [s.x for s in sent]
+    stamps = [ns_from_time(o.header.stamp) for o in odometry]
+    assert np.diff(stamps).tolist()[:4] == [10 * MS] * 4  # the vessel's intervals, kept
+    for counter, _ in malformed_datagrams(0):
+        assert values[counter] == "1", (counter, values)
+    assert values["link_replayed"] == "1" and values["link_wrong_source"] == "1"
+    assert values["frame_mismatch"] == "1" and values["non_finite_wrenches"] == "1"
+    assert values["commands_sent"] == "1" and message == "link up"
+    [command] = commands
+    assert command.stamp_ns == base_ns + 70 * MS  # the stamp of the STATE it answers
+    assert command.payload == Command(12.5, 0.0, -1.5)
+    assert nodes.procs["bridge"].poll() is None  # still running
+
+
+def test_heartbeat_and_link_loss_are_reported(nodes, domain_id):
+    bridge_port, vessel_port = free_port(), free_port()
+    recorder = TopicRecorder(domain_id, {"/diagnostics": (DiagnosticArray, KEEP_ALL)})
+    vessel = UdpLink(("127.0.0.1", vessel_port), ("127.0.0.1", bridge_port),
+                     timeout_ns=10**9)
+    try:
+        nodes.start("bridge", "vessel_bridge", "--ros-args", "-p", f"bind_port:={bridge_port}",
+                    "-p", f"vessel_port:={vessel_port}", "-p", "link_timeout:=0.5",
+                    "-p", "heartbeat_period:=0.1")
+        deadline = time.monotonic() + 30
+        while bridge_status(recorder)[0] is None:
+            assert time.monotonic() < deadline, nodes.log("bridge")
+            vessel.send_heartbeat(time.monotonic_ns())
+            time.sleep(0.05)
+        heartbeats = []
+        end = time.monotonic() + 1.0
+        while time.monotonic() < end:
+            vessel.send_heartbeat(time.monotonic_ns())
+            heartbeats += [d.stamp_ns for d in vessel.receive(time.monotonic_ns())
+                           if d.kind == Kind.HEARTBEAT]
+            time.sleep(0.05)
+        up_message = bridge_status(recorder)[0]
+        time.sleep(2.0)  # silence: the link times out
+        down_message, values = bridge_status(recorder)
+    finally:
+        vessel.close()
+        recorder.close()
+    spacing = np.diff(heartbeats) / 1e9  # the bridge's heartbeat stamps, its own clock
+    assert len(heartbeats) >= 8 and 0.095 < np.median(spacing) < 0.12, spacing
+    assert up_message == "link up"
+    assert down_message.startswith("link down") and values["link_losses"] == "1"
+
+
+def test_bridge_refuses_a_heartbeat_slower_than_its_timeout(colcon_install):
+    from ros_harness import run_installed
+    proc = run_installed(colcon_install, "vessel_bridge", "--ros-args", "-p",
+                         "link_timeout:=0.1", "-p", "heartbeat_period:=0.2", timeout=60)
+    assert proc.returncode == 2 and "link_timeout" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+@pytest.mark.parametrize("law", ["ast_tde"])
+def test_udp_closed_loop_tracks_in_enu_with_drops_and_reordering(nodes, domain_id, tmp_path,
+                                                                  law):
+    """30 s at 100 Hz, 5 % of STATEs dropped and 5 % reordered, the vessel speaking ENU/FLU:
+    the ship is on the track after the transient (the offline 100 Hz run: 0.12 m, 0.04 m,
+    0.21 rad at most over 20-30 s)."""
+    bridge_port, vessel_port = free_port(), free_port()
+    recorder = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL),
+                                         "wrench": (WrenchStamped, KEEP_ALL),
+                                         "/diagnostics": (DiagnosticArray, KEEP_ALL)})
+    start_time = round(time.time() + 8.0, 3)
+    log = tmp_path / "vessel.npz"
+    try:
+        nodes.start("bridge", "vessel_bridge", "--ros-args", "-p", f"bind_port:={bridge_port}",
+                    "-p", f"vessel_port:={vessel_port}", "-p", "vessel_frames:=enu_flu")
+        nodes.start("reference", "reference", "--ros-args", "-p", f"start_time:={start_time}")
+        nodes.start("controller", "controller", "--ros-args", "-p", f"law:={law}",
+                    "-p", "autostart:=true")
+        recorder.wait_for_publishers("wrench", 1, timeout=40)
+        recorder.wait_for_publishers("odom", 1, timeout=40)
+        time.sleep(max(0.0, start_time - time.time()))
+        nodes.start("vessel", "fake_vessel", "--bind", f"127.0.0.1:{vessel_port}",
+                    "--bridge", f"127.0.0.1:{bridge_port}", "--frames", "enu",
+                    "--state-rate", "100", "--duration", "30", "--drop", "0.05",
+                    "--reorder", "0.05", "--seed", "3", "--log", str(log), "--summary")
+        assert nodes.wait("vessel", timeout=90) == 0, nodes.log("vessel")
+        time.sleep(1.5)
+        _, bridge = bridge_status(recorder)
+    finally:
+        recorder.close()
+    summary = json.loads(nodes.log("vessel").strip().splitlines()[-1])
+    odometry, wrenches = recorder.messages["odom"], recorder.messages["wrench"]
+    # About 3000 STATEs, 5 % dropped and 5 % sent late (then refused as replayed).
+    assert 2500 < len(odometry) < 2900, len(odometry)
+    assert int(bridge["link_replayed"]) > 50 and bridge["frame_mismatch"] == "0"
+    assert len(wrenches) >= len(odometry) - 5
+    assert summary["commands_accepted"] > 2000 and summary["frame_mismatch"] == 0, summary
+    trajectory = CircleTrajectory(start_time_s=start_time)
+    errors, previous = [], None
+    for message in odometry:
+        t_s = ns_from_time(message.header.stamp) / 1e9
+        eta, _ = measurement_from_odometry(odometry_sample(message), previous)
+        previous = eta[2]
+        if t_s - start_time >= 20.0:
+            desired = trajectory.sample(t_s)[0]
+            errors.append([eta[0] - desired[0], eta[1] - desired[1],
+                           math.remainder(eta[2] - desired[2], 2 * math.pi)])
+    late = np.abs(np.asarray(errors)).max(axis=0)
+    assert len(errors) > 800
+    assert (late < [0.5, 0.5, 0.35]).all(), late
