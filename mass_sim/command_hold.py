@@ -35,6 +35,13 @@ class CommandHold:
         self._timed_out = False
         return True
 
+    @property
+    def state(self) -> str:
+        """What the hold applies: ``none yet``, ``held``, or ``zero (wrench timed out)``."""
+        if self.received_ns is None:
+            return "none yet"
+        return "zero (wrench timed out)" if self._timed_out else "held"
+
     def command(self, now_ns: int) -> Vec3:
         """The wrench to hold over the next step (zero if none is fresh enough)."""
         if self.received_ns is None or now_ns - self.received_ns > self.timeout_ns:

@@ -5,7 +5,7 @@ Integrates at ``rate_hz`` and publishes ``odom`` (nav_msgs/Odometry) and
 (every step by default; e.g. 50 Hz odometry from a 1 kHz plant, like an INS), and
 ``/diagnostics``; subscribes ``wrench`` (body frame, held between samples). Modes:
 
-- ``lockstep``: publishes ``/clock`` every step and the odometry of a sampled step k, waits
+- ``lockstep``: publishes ``/clock`` and the odometry of a sampled step k, waits
   for the wrench stamped t_k (up to ``lockstep_timeout`` of wall time; then the step is
   counted as a fault and the held command is applied), integrates, repeats. Same numbers as
   ``simulate`` with the same sample schedule.
@@ -151,11 +151,11 @@ class PlantNode(Node):
         return step % self.odometry_every == 0
 
     def publish_sample(self, step: int, stamp_ns: int) -> None:
-        """/clock in lockstep; odometry and disturbance at the sampled steps."""
-        if self.clock_publisher is not None:
-            self.clock_publisher.publish(encode_clock(stamp_ns))
+        """At the sampled steps: /clock (lockstep), odometry and disturbance."""
         if not self.is_sampled(step):
             return
+        if self.clock_publisher is not None:
+            self.clock_publisher.publish(encode_clock(stamp_ns))
         self.counters["samples"] += 1
         self.odom_publisher.publish(self._odometry.encode(stamp_ns,
                                                           odometry_from_state(self.state)))
@@ -214,7 +214,7 @@ class PlantNode(Node):
         values = {"mode": self.params["mode"], **counters,
                   "same_step_fraction": counters["same_step"] / max(counters["samples"], 1),
                   "non_finite_wrenches": hold.rejected_non_finite,
-                  "wrench_timeouts": hold.timeouts}
+                  "wrench_timeouts": hold.timeouts, "command": hold.state}
         self.diagnostics_publisher.publish(diagnostic_array(
             stamp_ns, "mass_control: plant", self.get_name(), level, message, values))
         self.executor_for_services.spin_once(timeout_sec=0.0)
