@@ -9,8 +9,9 @@ the node is active; ``autostart:=true`` configures and activates it at start-up.
 
 Safety contract (docs/reliability.md), all in :class:`ControllerCore`: bad odometry is
 answered with a zero wrench, no valid odometry for ``odom_timeout`` (own steady clock) makes
-it publish zero wrenches (stamped with its ROS clock) at 50 Hz, the wrench is saturated and
-rate limited, and every fault and recovery is published on ``/diagnostics`` at once.
+it publish a zero wrench (stamped with its ROS clock) at once and then every second, the
+wrench is saturated and rate limited, and every fault and recovery is published on
+``/diagnostics`` at once.
 """
 
 from __future__ import annotations
@@ -118,6 +119,7 @@ class ControllerNode(LifecycleNode):
         self.counters = {"odometry": 0, "commands": 0, "zero_commands": 0, "bad_message": 0,
                          "bad_reference": 0, "wrong_frame_reference": 0}
         self._reported_state = self.core.guard.state
+        self._last_watchdog_zero_ns: int | None = None
         self._wrench_encoder = StampedEncoder(self.params["child_frame_id"], 6)
         self._vector_encoder = StampedEncoder(self.params["frame_id"], 3)
         self._outputs: dict[str, Any] = {}
@@ -218,11 +220,16 @@ class ControllerNode(LifecycleNode):
         self.counters["commands"] += 1
 
     def watchdog(self) -> None:
-        """Odometry timed out: zero wrench, stamped with this node's ROS clock."""
+        """Odometry timed out: a zero wrench at once, then once a second, stamped with this
+        node's ROS clock (nothing is being answered)."""
+        now_ns = time.monotonic_ns()
         if self._outputs and self._outputs["wrench"].is_activated \
-                and self.core.guard.poll(time.monotonic_ns()):
-            self.publish(Answer(self.get_clock().now().nanoseconds, ZERO,
-                                self.core.guard.reason))
+                and self.core.guard.poll(now_ns):
+            last = self._last_watchdog_zero_ns
+            if last is None or self._reported_state != FAULT or now_ns - last >= NANOSECONDS:
+                self._last_watchdog_zero_ns = now_ns
+                self.publish(Answer(self.get_clock().now().nanoseconds, ZERO,
+                                    self.core.guard.reason))
         self.report_transition()
 
     def report_transition(self) -> None:

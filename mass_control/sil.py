@@ -3,7 +3,10 @@ processes on a DDS domain of their own (this host only), the controller activate
 lifecycle services, the run recorded to a rosbag2 bag, then every bag evaluated.
 
     python -m mass_control.sil --laws cst,st_tde,ast_tde --mode lockstep --duration 100 \\
-        --out runs/NAME [--json]
+        --out runs/NAME [--odometry-rate HZ] [--scenario NAME] [--json]
+
+The controller gets the scenario's law overrides and output limits, so a lockstep run is the
+offline ``simulate`` run of the same scenario and odometry rate.
 
 Writes ``<out>/<law>/`` (bag), ``<out>/logs/<law>/*.log`` (node output), and the report
 (``<out>/report/report.md``, ``report.html``, figures, ``summary.json``); prints the
@@ -22,12 +25,15 @@ import time
 from pathlib import Path
 
 from mass_control.bag.reader import BagError
+from mass_control.controller_node import RATE_LIMIT_NAMES, SATURATION_NAMES
 from mass_control.evaluate import evaluate_to_report
 from mass_control.laws import LAW_NAMES
 from mass_control.processes import NodeGroup
 from mass_control.report_table import comparison_table
+from mass_control.scenario import Scenario, load_scenario
 from mass_control.sil_monitor import SilMonitor
 from mass_sim.config_files import available
+from mass_sim.validation import ConfigurationError
 
 STARTUP_TIMEOUT_S = 60.0
 LOCKSTEP_MIN_RATE = 300.0  # steps per wall second below which a lockstep run is called stuck
@@ -64,6 +70,20 @@ def domain_for(index: int) -> int:
     return 10 + (os.getpid() * 7 + index * 13) % 90
 
 
+def controller_arguments(scenario: Scenario, law: str) -> list[str]:
+    """``-p name:=value`` for the scenario's overrides of ``law`` and its output limits."""
+    limits = scenario.command_limits
+    values = {**scenario.law_overrides.get(law, {}),
+              **dict(zip(SATURATION_NAMES, limits.max_abs, strict=True)),
+              **dict(zip(RATE_LIMIT_NAMES, limits.max_rate, strict=True))}
+    arguments = []
+    for name, value in values.items():
+        text = f"[{', '.join(repr(float(v)) for v in value)}]" if isinstance(
+            value, (list, tuple)) else str(value)
+        arguments += ["-p", f"{name}:={text}"]
+    return arguments
+
+
 def run_law(law: str, index: int, args: argparse.Namespace) -> Path:
     """One recorded SIL run; returns the bag directory."""
     bag = args.out / law
@@ -77,7 +97,8 @@ def run_law(law: str, index: int, args: argparse.Namespace) -> Path:
     try:
         group.start("recorder", "recorder", "-p", f"output:={bag}")
         group.start("reference", "reference", *clock, *start)
-        group.start("controller", "controller", *clock, "-p", f"law:={law}")
+        group.start("controller", "controller", *clock, "-p", f"law:={law}",
+                    *controller_arguments(args.loaded_scenario, law))
         monitor.activate("controller", STARTUP_TIMEOUT_S)
         # The recorder subscribes a topic once it sees a publisher: the controller's now, the
         # plant's once it starts, which then waits for both odometry subscribers.
@@ -86,7 +107,8 @@ def run_law(law: str, index: int, args: argparse.Namespace) -> Path:
                                 ("publishers", "reference"): 1}, STARTUP_TIMEOUT_S)
         plant = group.start("plant", "plant", "-p", f"mode:={args.mode}",
                             "-p", f"duration:={args.duration}", "-p", f"scenario:={args.scenario}",
-                            "-p", "wait_for_subscribers:=2", *start)
+                            "-p", "wait_for_subscribers:=2",
+                            "-p", f"odometry_rate_hz:={args.odometry_rate}", *start)
         limit_s = STARTUP_TIMEOUT_S + (args.duration / LOCKSTEP_MIN_RATE * 1000.0 if lockstep
                                        else args.duration + 10.0)
         deadline = time.monotonic() + limit_s
@@ -116,6 +138,8 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
     parser.add_argument("--duration", type=float, default=100.0, help="simulated seconds")
     parser.add_argument("--scenario", default="paper", help=f"one of {available('scenarios')}")
+    parser.add_argument("--odometry-rate", type=float, default=0.0,
+                        help="plant odometry rate [Hz], dividing its 1 kHz (0: every step)")
     parser.add_argument("--out", type=Path, default=Path("runs") / "sil",
                         help="run directory (must not hold bags of the same laws)")
     parser.add_argument("--json", action="store_true", help="print the JSON document only")
@@ -134,6 +158,11 @@ def main(argv: list[str] | None = None) -> int:
     if unknown or not laws or args.duration <= 0.0:
         print(f"sil: error: --laws must name some of {list(LAW_NAMES)} (got {args.laws!r}) "
               f"and --duration must be > 0 (got {args.duration})", file=sys.stderr)
+        return 2
+    try:
+        args.loaded_scenario = load_scenario(args.scenario)
+    except ConfigurationError as error:
+        print(f"sil: error: {error}", file=sys.stderr)
         return 2
     taken = [law for law in laws if (args.out / law).exists()]
     if taken:

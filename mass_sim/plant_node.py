@@ -50,6 +50,7 @@ from mass_sim.validation import ConfigurationError
 
 NANOSECONDS = 1_000_000_000
 MODES = ("realtime", "lockstep")
+MATCH_SETTLE_S = 0.5
 
 
 def plant_parameters(default_rate_hz: float, initial_state: tuple[float, ...] = (0.0,) * 6,
@@ -271,10 +272,17 @@ class PlantNode(Node):
         return True
 
     def _wait_for_subscribers(self, give_up: float) -> None:
-        """Until ``wait_for_subscribers`` odom subscriptions are matched (or ``give_up``)."""
-        while (self.odom_publisher.get_subscription_count() < self.params["wait_for_subscribers"]
+        """Until ``wait_for_subscribers`` odom subscriptions are matched (or ``give_up``),
+        then a moment more: the subscriber's side of a match can complete after ours, and a
+        sample published before it would be lost to it (volatile)."""
+        wanted = self.params["wait_for_subscribers"]
+        while (self.odom_publisher.get_subscription_count() < wanted
                and self.context.ok() and time.monotonic() < give_up):
             self.executor_for_services.spin_once(timeout_sec=0.05)
+        if wanted:
+            settle = time.monotonic() + MATCH_SETTLE_S
+            while self.context.ok() and time.monotonic() < settle:
+                self.executor_for_services.spin_once(timeout_sec=0.05)
 
     def run_realtime(self) -> int:
         """Absolute-deadline loop: sleep to tick k, take wrenches, integrate, publish."""
