@@ -120,6 +120,7 @@ class ControllerNode(LifecycleNode):
                          "bad_reference": 0, "wrong_frame_reference": 0}
         self._reported_state = self.core.guard.state
         self._last_watchdog_zero_ns: int | None = None
+        self._last_stamp_ns = -1  # the newest stamp of any wrench published
         self._wrench_encoder = StampedEncoder(self.params["child_frame_id"], 6)
         self._vector_encoder = StampedEncoder(self.params["frame_id"], 3)
         self._outputs: dict[str, Any] = {}
@@ -205,6 +206,7 @@ class ControllerNode(LifecycleNode):
     def publish(self, answer: Answer) -> None:
         """The wrench, and the law's signals with it when it is not a fault answer."""
         publishers, stamp_ns = self._outputs, answer.stamp_ns
+        self._last_stamp_ns = max(self._last_stamp_ns, stamp_ns)
         publishers["wrench"].publish(encode_wrench(self._wrench_encoder, stamp_ns,
                                                    answer.tau_body))
         if answer.fault is not None:
@@ -221,15 +223,16 @@ class ControllerNode(LifecycleNode):
 
     def watchdog(self) -> None:
         """Odometry timed out: a zero wrench at once, then once a second, stamped with this
-        node's ROS clock (nothing is being answered)."""
+        node's ROS clock (nothing is being answered), but always after the last stamp sent,
+        so that it is never taken for an answer (sim time stands still when a plant stops)."""
         now_ns = time.monotonic_ns()
         if self._outputs and self._outputs["wrench"].is_activated \
                 and self.core.guard.poll(now_ns):
             last = self._last_watchdog_zero_ns
             if last is None or self._reported_state != FAULT or now_ns - last >= NANOSECONDS:
                 self._last_watchdog_zero_ns = now_ns
-                self.publish(Answer(self.get_clock().now().nanoseconds, ZERO,
-                                    self.core.guard.reason))
+                stamp_ns = max(self.get_clock().now().nanoseconds, self._last_stamp_ns + 1)
+                self.publish(Answer(stamp_ns, ZERO, self.core.guard.reason))
         self.report_transition()
 
     def report_transition(self) -> None:
