@@ -10,6 +10,7 @@ import pytest
 from ros_harness import REPO, child_env
 
 from mass_control.bag.reader import read_messages
+from mass_control.ros.messages import ns_from_time
 from mass_control.scenario import load_scenario
 from mass_control.simulate import simulate_law
 from mass_control.summary import run_summary
@@ -30,14 +31,17 @@ def test_lockstep_sil_bag_evaluates_to_the_offline_numbers(tmp_path):
     [run] = document["runs"]
     offline = run_summary(simulate_law(load_scenario("paper"), "cst", duration_s=11.0))
     assert run["law"] == "cst" and run["bounded"] and run["steps"] == offline["steps"] == 11000
-    # Metrics from bag data: doubles carried exactly; the reference reaches the controller
-    # through horizon messages whose interpolation carries round-off (~1e-14 m, ~1e-11 m/s^2
-    # in acceleration): 1e-9 relative (1e-12 absolute near zero). The chattering index
-    # differentiates the command (divides by dt = 1 ms), which lifts that round-off to
-    # ~1e-8 relative: 1e-6 for it (docs/bags.md).
+    # Metrics from bag data: doubles carried exactly, 1e-9 relative (1e-12 absolute near
+    # zero). The chattering index of CST is the exception, 1e-7: with |s| ~1e-6 its
+    # k1 |s|^1/2 term turns one-ulp changes of eta_d (3.6e-15 m at 20 m) into command changes
+    # that mean_k |dU_k| / dt sums over 11,000 samples; offline, +-1 ulp on eta_d and
+    # eta_d_dot moves it by up to 7e-9 (20 seeds), Eq. 31 rounded once from long double by
+    # 1.5e-9. No interpolated reference and no odometry (quaternion yaw, body velocities)
+    # is bit-exact: this run differs by 3.6e-9; 1e-9 holds for every other metric
+    # (docs/bags.md).
     for key, block in offline.items():
         if isinstance(block, dict):
-            rel = 1e-6 if key == "chattering" else 1e-9
+            rel = 1e-7 if key == "chattering" else 1e-9
             for axis, value in block.items():
                 if value is None:  # e.g. a settling time never reached in 11 s
                     assert run[key][axis] is None, (key, axis)
@@ -45,10 +49,15 @@ def test_lockstep_sil_bag_evaluates_to_the_offline_numbers(tmp_path):
                     assert run[key][axis] == pytest.approx(value, rel=rel, abs=1e-12), \
                         (key, axis)
     assert (out / "report" / "report.md").is_file() and (out / "report" / "report.html").is_file()
-    counts = {}
-    for topic, _, _, _ in read_messages(out / "cst", ["odom", "wrench"]):
-        counts[topic.lstrip("/")] = counts.get(topic.lstrip("/"), 0) + 1
-    assert counts == {"odom": 11000, "wrench": 11000}
+    stamps = {"odom": [], "wrench": []}
+    for topic, _, _, message in read_messages(out / "cst", ["odom", "wrench"]):
+        stamps[topic.lstrip("/")].append(ns_from_time(message.header.stamp))
+    assert len(stamps["odom"]) == 11000
+    # One answer per sample; after the plant stopped, the controller's odometry watchdog adds
+    # a zero wrench stamped after the last sample (docs/reliability.md).
+    sampled = set(stamps["odom"])
+    answers = [stamp for stamp in stamps["wrench"] if stamp in sampled]
+    assert len(answers) == 11000 and len(stamps["wrench"]) - len(answers) <= 2
 
 
 def test_ctrl_c_stops_every_process_and_finalizes_the_bag(tmp_path):
