@@ -233,6 +233,7 @@ def test_plant_killed_then_restarted(nodes, domain_id):
     finally:
         recorder.close()
     assert zero_at is not None, "the controller never zeroed its command"
+    print(f"plant killed: zero wrench after {zero_at - killed_at:.3f} s")  # docs/reliability
     assert zero_at - killed_at < ODOM_TIMEOUT_S + 0.02 + 0.15
     assert any(abs(v) > 0 for w in recovered for v in wrench_tuple(w))
     statuses = controller_status(recorder)

@@ -138,11 +138,11 @@ def test_bad_datagrams_are_counted_and_never_published(nodes, domain_id):
             commands = [d for d in vessel.receive(time.monotonic_ns()) if d.kind == Kind.COMMAND]
             time.sleep(0.02)
         deadline = time.monotonic() + 5
-        while "non_finite_wrenches" not in bridge_status(recorder)[1] \
-                or bridge_status(recorder)[1]["commands_sent"] == "0":
+        while bridge_status(recorder)[1].get("commands_sent", "0") == "0" \
+                or time.monotonic() < deadline - 3.8:  # one more report with all counted
             assert time.monotonic() < deadline, bridge_status(recorder)
+            vessel.send_heartbeat(time.monotonic_ns())  # the link stays up meanwhile
             time.sleep(0.1)
-        time.sleep(1.2)  # one more report with everything counted
         message, values = bridge_status(recorder)
     finally:
         vessel.close()
@@ -197,6 +197,22 @@ def test_heartbeat_and_link_loss_are_reported(nodes, domain_id):
     assert down_message.startswith("link down") and values["link_losses"] == "1"
 
 
+def test_vessel_parameter_file_sets_only_declared_parameters():
+    """config/vessel.yaml, the sea-trial file: every key is a parameter its node declares."""
+    from mass_control.controller_node import common_parameters
+    from mass_control.reference_node import REFERENCE_PARAMETERS
+    from mass_control.vessel_bridge_node import BRIDGE_PARAMETERS
+    from mass_sim.config_files import config_directory, load_yaml_mapping
+    declared = {"controller": {"law"} | {spec.name for spec in common_parameters()},
+                "vessel_bridge": {spec.name for spec in BRIDGE_PARAMETERS},
+                "reference": {spec.name for spec in REFERENCE_PARAMETERS}}
+    document = load_yaml_mapping(config_directory() / "vessel.yaml")
+    assert set(document) == set(declared)
+    for node, entry in document.items():
+        keys = set(entry["ros__parameters"])
+        assert keys - declared[node] <= {"use_sim_time"}, (node, keys - declared[node])
+
+
 def test_bridge_refuses_a_heartbeat_slower_than_its_timeout(colcon_install):
     from ros_harness import run_installed
     proc = run_installed(colcon_install, "vessel_bridge", "--ros-args", "-p",
@@ -207,7 +223,7 @@ def test_bridge_refuses_a_heartbeat_slower_than_its_timeout(colcon_install):
 
 @pytest.mark.parametrize("law", ["ast_tde"])
 def test_udp_closed_loop_tracks_in_enu_with_drops_and_reordering(nodes, domain_id, tmp_path,
-                                                                  law):
+                                                                  colcon_install, law):
     """30 s at 100 Hz, 5 % of STATEs dropped and 5 % reordered, the vessel speaking ENU/FLU:
     the ship is on the track after the transient (the offline 100 Hz run: 0.12 m, 0.04 m,
     0.21 rad at most over 20-30 s)."""
@@ -217,12 +233,20 @@ def test_udp_closed_loop_tracks_in_enu_with_drops_and_reordering(nodes, domain_i
                                          "/diagnostics": (DiagnosticArray, KEEP_ALL)})
     start_time = round(time.time() + 8.0, 3)
     log = tmp_path / "vessel.npz"
+    # The sea-trial parameter file as installed, then this test's own file on top (a later
+    # file wins for the same node; -p would not beat a node-named section).
+    trial = tmp_path / "trial.yaml"
+    trial.write_text(
+        f"controller:\n  ros__parameters:\n    autostart: true\n"
+        f"vessel_bridge:\n  ros__parameters:\n    bind_port: {bridge_port}\n"
+        f"    vessel_port: {vessel_port}\n    vessel_frames: enu_flu\n"
+        f"reference:\n  ros__parameters:\n    start_time: {start_time}\n")
+    params = ["--params-file", str(colcon_install / "mass_control" / "share" / "mass_control"
+                                   / "config" / "vessel.yaml"), "--params-file", str(trial)]
     try:
-        nodes.start("bridge", "vessel_bridge", "--ros-args", "-p", f"bind_port:={bridge_port}",
-                    "-p", f"vessel_port:={vessel_port}", "-p", "vessel_frames:=enu_flu")
-        nodes.start("reference", "reference", "--ros-args", "-p", f"start_time:={start_time}")
-        nodes.start("controller", "controller", "--ros-args", "-p", f"law:={law}",
-                    "-p", "autostart:=true")
+        nodes.start("bridge", "vessel_bridge", "--ros-args", *params)
+        nodes.start("reference", "reference", "--ros-args", *params)
+        nodes.start("controller", "controller", "--ros-args", "-p", f"law:={law}", *params)
         recorder.wait_for_publishers("wrench", 1, timeout=40)
         recorder.wait_for_publishers("odom", 1, timeout=40)
         time.sleep(max(0.0, start_time - time.time()))
@@ -253,5 +277,7 @@ def test_udp_closed_loop_tracks_in_enu_with_drops_and_reordering(nodes, domain_i
             errors.append([eta[0] - desired[0], eta[1] - desired[1],
                            math.remainder(eta[2] - desired[2], 2 * math.pi)])
     late = np.abs(np.asarray(errors)).max(axis=0)
+    print(f"bridge loop: {len(odometry)} odometry, replayed {bridge['link_replayed']}, "
+          f"max |e| over 20-30 s {late}")  # docs/reliability.md
     assert len(errors) > 800
     assert (late < [0.5, 0.5, 0.35]).all(), late
