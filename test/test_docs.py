@@ -6,6 +6,7 @@ from mass_control.controller_node import common_parameters, law_parameter_specs
 from mass_control.laws import LAW_NAMES
 from mass_control.recorder_node import RECORDER_PARAMETERS
 from mass_control.reference_node import REFERENCE_PARAMETERS
+from mass_control.vessel_bridge_node import BRIDGE_PARAMETERS
 from mass_sim.plant_node import plant_parameters
 
 
@@ -19,6 +20,19 @@ def test_every_node_parameter_is_documented():
         names |= {spec.name for spec in law_parameter_specs(law)}
     missing = sorted(name for name in names if f"`{name}`" not in page)
     assert not missing, f"docs/nodes.md does not mention {missing}"
+
+
+def test_every_bridge_parameter_is_documented():
+    page = (REPO / "docs" / "vessel-bridge.md").read_text()
+    missing = sorted(spec.name for spec in BRIDGE_PARAMETERS if f"`{spec.name}`" not in page)
+    assert not missing, f"docs/vessel-bridge.md does not mention {missing}"
+
+
+def test_readme_links_every_page_of_docs():
+    readme = (REPO / "README.md").read_text()
+    missing = [page.name for page in sorted((REPO / "docs").glob("*.md"))
+               if f"docs/{page.name}" not in readme]
+    assert not missing, f"README.md does not link {missing}"
 
 
 def test_readme_starts_with_the_two_commands():

@@ -36,7 +36,7 @@ def test_lockstep_run_equals_the_offline_simulation(nodes, domain_id, law):
     offline = simulate_law(scenario, law, duration_s=10.0).series
     assert stamps == [k * 1_000_000 for k in range(10_000)]
     # Round-off only: the messages carry doubles exactly; yaw goes through a quaternion and
-    # the reference through a quintic Hermite interpolant (error ~1e-11 in acceleration).
+    # the reference through a quintic Hermite interpolant (<= 2.6e-12 m/s^2, docs/bags.md).
     assert np.abs(ros.eta - offline.eta).max() < 1e-9
     assert np.abs(ros.eta_dot - offline.eta_dot).max() < 1e-9
     ros_metrics, offline_metrics = run_metrics(ros), run_metrics(offline)
