@@ -23,10 +23,7 @@ from typing import Any
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
-from rclpy.signals import SignalHandlerGuardCondition
 from rclpy.subscription import Subscription
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
@@ -42,6 +39,7 @@ from mass_control.ros.messages import reference_points
 from mass_control.ros.node_main import run_node
 from mass_control.ros.parameters import ParameterSpec, declare_parameters
 from mass_control.ros.qos import CONTROL_QOS, REFERENCE_QOS, control_qos
+from mass_control.ros.wait_loop import spin_hot_subscription
 from mass_control.scenario import law_parameters
 from mass_sim.config_files import config_file
 from mass_sim.model import CORIOLIS_FORMS, ShipModel
@@ -265,37 +263,11 @@ class ControllerNode(LifecycleNode):
 
 
 def spin_controller(node: ControllerNode) -> None:
-    """Own loop: wait on the odometry subscription alone, serve everything else at ~50 Hz.
-
-    rclpy's executors rebuild a wait set of every service, timer and QoS event of the
-    lifecycle node on each spin (about 0.85 ms here, measured with cProfile), which caps the
-    loop near 1 kHz; the EventsExecutor delivered no message at all here (docs/nodes.md).
-    """
-    executor = SingleThreadedExecutor(context=node.context)
-    executor.add_node(node)
-    wait_set = _rclpy.WaitSet(1, 1, 0, 0, 0, 0, node.context.handle)
-    interrupt = SignalHandlerGuardCondition(node.context)
-    next_service_ns = 0
-    while node.context.ok():
-        odometry = node.odometry_subscription
-        if odometry is None:
-            executor.spin_once(timeout_sec=SERVICE_PERIOD_S)
-            continue
-        wait_set.clear_entities()
-        wait_set.add_subscription(odometry.handle)
-        wait_set.add_guard_condition(interrupt.handle)
-        wait_set.wait(round(SERVICE_PERIOD_S * 1e9))
-        while node.context.ok():
-            with odometry.handle:
-                taken = odometry.handle.take_message(odometry.msg_type, True)
-            if taken is None:
-                break
-            node.on_odometry(taken[0])
-        now_ns = time.monotonic_ns()
-        if now_ns >= next_service_ns:
-            executor.spin_once(timeout_sec=0.0)
-            node.watchdog()
-            next_service_ns = now_ns + round(SERVICE_PERIOD_S * 1e9)
+    """Wait on the odometry subscription alone; services and the watchdog at 50 Hz."""
+    period_ns = round(SERVICE_PERIOD_S * NANOSECONDS)
+    spin_hot_subscription(node, lambda: node.odometry_subscription, node.on_odometry,
+                          wait_ns=period_ns, service_period_ns=period_ns,
+                          after_service=node.watchdog)
 
 
 def main() -> int:

@@ -15,15 +15,11 @@ from __future__ import annotations
 
 import math
 import sys
-import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
-from rclpy.signals import SignalHandlerGuardCondition
 
 from mass_control.bridge.protocol import Kind, State
 from mass_control.bridge.translation import (
@@ -40,6 +36,7 @@ from mass_control.ros.diagnostics import ERROR, OK, diagnostic_array
 from mass_control.ros.node_main import run_node
 from mass_control.ros.parameters import ParameterSpec, declare_parameters
 from mass_control.ros.qos import CONTROL_QOS
+from mass_control.ros.wait_loop import spin_hot_subscription
 from mass_sim.validation import ConfigurationError
 
 NANOSECONDS = 1_000_000_000
@@ -171,28 +168,9 @@ class VesselBridgeNode(Node):
 
 def spin_bridge(node: VesselBridgeNode) -> None:
     """Wrenches as they come (wait set), the UDP socket every millisecond, services at 50 Hz."""
-    executor = SingleThreadedExecutor(context=node.context)
-    executor.add_node(node)
-    wait_set = _rclpy.WaitSet(1, 1, 0, 0, 0, 0, node.context.handle)
-    interrupt = SignalHandlerGuardCondition(node.context)
-    subscription = node.wrench_subscription
-    next_service_ns = 0
-    while node.context.ok():
-        wait_set.clear_entities()
-        wait_set.add_subscription(subscription.handle)
-        wait_set.add_guard_condition(interrupt.handle)
-        wait_set.wait(POLL_PERIOD_NS)
-        while node.context.ok():
-            with subscription.handle:
-                taken = subscription.handle.take_message(subscription.msg_type, True)
-            if taken is None:
-                break
-            node.on_wrench(taken[0])
-        now_ns = time.monotonic_ns()
-        node.poll_link(now_ns)
-        if now_ns >= next_service_ns:
-            executor.spin_once(timeout_sec=0.0)
-            next_service_ns = now_ns + SERVICE_PERIOD_NS
+    spin_hot_subscription(node, lambda: node.wrench_subscription, node.on_wrench,
+                          wait_ns=POLL_PERIOD_NS, service_period_ns=SERVICE_PERIOD_NS,
+                          after_wake=node.poll_link)
 
 
 def main() -> int:
