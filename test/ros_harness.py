@@ -167,6 +167,18 @@ class TopicRecorder(BackgroundNode):
 
 
 
+def statuses(recorder: TopicRecorder, name: str) -> list:
+    """The DiagnosticStatus entries called ``name`` the recorder got on /diagnostics, in order."""
+    return [status for array in recorder.messages["/diagnostics"] for status in array.status
+            if status.name == name]
+
+
+def latest_values(recorder: TopicRecorder, name: str) -> dict[str, str] | None:
+    """The key/values of the newest status called ``name`` (None before the first)."""
+    found = statuses(recorder, name)
+    return {kv.key: kv.value for kv in found[-1].values} if found else None
+
+
 def series_from_messages(odometry: list, wrenches: list,
                          trajectory: Trajectory) -> tuple[list[int], RunSeries]:
     """A RunSeries from recorded odometry and wrenches (matched by stamp, duplicates dropped)."""

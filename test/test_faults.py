@@ -15,7 +15,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from ros_harness import NodeProcesses, TopicRecorder, unique_domain_id
+from ros_harness import NodeProcesses, TopicRecorder, latest_values, statuses, unique_domain_id
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from mass_control.command_limits import DEFAULT_LIMITS
@@ -33,18 +33,13 @@ MS = 1_000_000
 ODOM_TIMEOUT_S = 0.3
 FRAMES = ("world_ned", "base_link_frd")
 FIELDS = ("x", "y", "qx", "qy", "qz", "qw", "u", "v", "r")
+CONTROLLER, PLANT = "mass_control: controller", "mass_control: plant"
 
 
 def good_sample(k: int) -> OdometrySample:
     """A ship moving along x at 0.5 m/s, heading 0.1 rad, near the reference's start."""
     qz, qw = math.sin(0.05), math.cos(0.05)
     return OdometrySample(0.005 * k, 1.0, 0.0, 0.0, qz, qw, 0.5, 0.0, 0.01)
-
-
-def controller_status(recorder):
-    statuses = [status for array in recorder.messages["/diagnostics"]
-                for status in array.status if status.name == "mass_control: controller"]
-    return statuses
 
 
 class Vessel:
@@ -97,17 +92,17 @@ class Vessel:
 
     def mark(self) -> int:
         """The number of controller statuses so far: :meth:`wait_status` looks after it."""
-        return len(controller_status(self.recorder))
+        return len(statuses(self.recorder, CONTROLLER))
 
     def wait_status(self, predicate, since: int, timeout: float = 5.0):
         """The first status published after ``since`` that satisfies ``predicate``."""
         deadline = time.monotonic() + timeout
         while True:
-            for status in controller_status(self.recorder)[since:]:
+            for status in statuses(self.recorder, CONTROLLER)[since:]:
                 if predicate(status):
                     return status
             assert time.monotonic() < deadline, [s.message for s in
-                                                 controller_status(self.recorder)[-5:]]
+                                                 statuses(self.recorder, CONTROLLER)[-5:]]
             time.sleep(0.02)
 
     def warm_up(self, samples: int = 5) -> None:
@@ -152,21 +147,16 @@ def test_non_finite_odometry_gives_zero_and_a_named_fault(vessel, field, bad):
     assert_recovers_without_a_jump(vessel)
 
 
-def test_stamp_going_backwards_gives_zero_and_recovers(vessel):
+@pytest.mark.parametrize(("fault", "sample"), [
+    ("stamp_backwards", lambda v: dict(stamp_ns=v.stamp_ns - 5 * MS)),
+    ("wrong_frame", lambda v: dict(encoder=OdometryEncoder("map", "base_link"))),
+])
+def test_stamp_backwards_or_wrong_frame_gives_zero_and_recovers(vessel, fault, sample):
     vessel.warm_up()
     mark = vessel.mark()
-    wrench = vessel.send(good_sample(6), stamp_ns=vessel.stamp_ns - 5 * MS)
+    wrench = vessel.send(good_sample(6), **sample(vessel))
     assert wrench_tuple(wrench) == (0.0, 0.0, 0.0)
-    assert "stamp_backwards" in vessel.wait_status(lambda s: s.level == b"\x02", mark).message
-    assert_recovers_without_a_jump(vessel)
-
-
-def test_wrong_frame_gives_zero_and_recovers(vessel):
-    vessel.warm_up()
-    mark = vessel.mark()
-    wrench = vessel.send(good_sample(6), encoder=OdometryEncoder("map", "base_link"))
-    assert wrench_tuple(wrench) == (0.0, 0.0, 0.0)
-    assert "wrong_frame" in vessel.wait_status(lambda s: s.level == b"\x02", mark).message
+    assert fault in vessel.wait_status(lambda s: s.level == b"\x02", mark).message
     assert_recovers_without_a_jump(vessel)
 
 
@@ -192,14 +182,6 @@ def test_no_command_is_ever_non_finite(vessel):
 
 
 # --- whole processes dying ---------------------------------------------------------------
-
-
-def plant_status(recorder):
-    for array in reversed(recorder.messages["/diagnostics"]):
-        for status in array.status:
-            if status.name == "mass_control: plant":
-                return {kv.key: kv.value for kv in status.values}
-    return None
 
 
 def test_plant_killed_then_restarted(nodes, domain_id):
@@ -236,9 +218,9 @@ def test_plant_killed_then_restarted(nodes, domain_id):
     print(f"plant killed: zero wrench after {zero_at - killed_at:.3f} s")  # docs/reliability
     assert zero_at - killed_at < ODOM_TIMEOUT_S + 0.02 + 0.15
     assert any(abs(v) > 0 for w in recovered for v in wrench_tuple(w))
-    statuses = controller_status(recorder)
-    assert any("odometry_timeout" in s.message for s in statuses)
-    assert statuses[-1].message == "active"
+    seen = statuses(recorder, CONTROLLER)
+    assert any("odometry_timeout" in s.message for s in seen)
+    assert seen[-1].message == "active"
 
 
 def test_controller_killed_plant_applies_zero(nodes, domain_id):
@@ -251,10 +233,10 @@ def test_controller_killed_plant_applies_zero(nodes, domain_id):
         nodes.start("plant", "plant", "--ros-args", "-p", "mode:=realtime",
                     "-p", "wait_for_subscribers:=2")
         recorder.wait_for("odom", 2000, timeout=40)
-        assert plant_status(recorder)["wrench_timeouts"] == "0"
+        assert latest_values(recorder, PLANT)["wrench_timeouts"] == "0"
         nodes.procs["controller"].send_signal(signal.SIGKILL)
         time.sleep(2.5)
-        status = plant_status(recorder)
+        status = latest_values(recorder, PLANT)
         odometry = recorder.messages["odom"]
     finally:
         recorder.close()
@@ -280,7 +262,7 @@ def test_nan_wrench_flood_leaves_the_plant_finite_and_counted(nodes, domain_id):
             sent += 1
             time.sleep(0.001)
         time.sleep(2.5)  # two more plant reports
-        counted = int(plant_status(recorder)["non_finite_wrenches"])
+        counted = int(latest_values(recorder, PLANT)["non_finite_wrenches"])
         odometry = list(recorder.messages["odom"])
     finally:
         recorder.close()

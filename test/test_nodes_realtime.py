@@ -15,7 +15,7 @@ from nav_msgs.msg import Odometry
 from rcl_interfaces.srv import SetParameters
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from ros_harness import TopicRecorder, series_from_messages
+from ros_harness import TopicRecorder, latest_values, series_from_messages
 
 from mass_control.reference import CircleTrajectory
 from mass_control.ros.lifecycle_client import change_state, current_state
@@ -52,14 +52,6 @@ def test_realtime_loop_closes_and_the_ship_converges(nodes, domain_id):
     assert np.abs(error[-1, [0, 2]]).max() < 0.05
 
 
-def latest_plant_status(recorder):
-    for array in reversed(recorder.messages["/diagnostics"]):
-        for status in array.status:
-            if status.name == "mass_control: plant":
-                return {kv.key: kv.value for kv in status.values}
-    return None
-
-
 def test_only_an_active_controller_commands_and_the_plant_then_times_out(nodes, domain_id):
     recorder = TopicRecorder(domain_id, {"wrench": (WrenchStamped, KEEP_ALL),
                                          "/diagnostics": (DiagnosticArray, 100)})
@@ -81,10 +73,10 @@ def test_only_an_active_controller_commands_and_the_plant_then_times_out(nodes, 
         time.sleep(1.5)
         assert len(recorder.messages["wrench"]) == stopped_at  # deactivated: silent again
         end = time.monotonic() + 5.0
-        status = latest_plant_status(recorder)
+        status = latest_values(recorder, "mass_control: plant")
         while (status is None or int(status["wrench_timeouts"]) < 1) and time.monotonic() < end:
             time.sleep(0.1)
-            status = latest_plant_status(recorder)
+            status = latest_values(recorder, "mass_control: plant")
         # The plant noticed the silence and applies zero command.
         assert status is not None and int(status["wrench_timeouts"]) == 1, status
     finally:

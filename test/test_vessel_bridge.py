@@ -16,7 +16,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from ros_harness import TopicRecorder
+from ros_harness import TopicRecorder, latest_values, statuses
 
 from mass_control.bridge.protocol import (
     FLAG_ENU_FLU,
@@ -46,11 +46,11 @@ def free_port() -> int:
 
 
 def bridge_status(recorder):
-    for array in reversed(recorder.messages["/diagnostics"]):
-        for status in array.status:
-            if status.name == "mass_control: vessel_bridge":
-                return status.message, {kv.key: kv.value for kv in status.values}
-    return None, {}
+    """(message, values) of the bridge's newest status, or (None, {})."""
+    found = statuses(recorder, "mass_control: vessel_bridge")
+    if not found:
+        return None, {}
+    return found[-1].message, latest_values(recorder, "mass_control: vessel_bridge")
 
 
 def raw_state(sequence, stamp_ns, values, flags=0):
