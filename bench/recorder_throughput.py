@@ -28,21 +28,16 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
-import shlex
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
 from nav_msgs.msg import Odometry
 from rclpy.qos import HistoryPolicy, QoSProfile
-from rclpy.utilities import get_rmw_implementation_identifier
 
 from bench.bag_writer import odometry_messages
 from bench.sil_pipeline import (
@@ -56,6 +51,7 @@ from bench.sil_pipeline import (
     load_text,
     percentile,
     rows_table,
+    start_ros_benchmark,
     tail,
 )
 from mass_control.bag.reader import BagReader
@@ -322,25 +318,11 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     return args
 
 
-def _terminate(signum: int, frame: Any) -> None:
-    raise SystemExit(128 + signum)  # unwinds through run()'s finally block
-
-
 def main(argv: list[str] | None = None) -> int:
     """Run the recording and print the report."""
     args = parse_args(argv)
-    signal.signal(signal.SIGTERM, _terminate)
-    signal.signal(signal.SIGHUP, _terminate)
-    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"  # the publisher's context
+    report = start_ros_benchmark("bench.recorder_throughput", argv)
     work = Path(tempfile.mkdtemp(prefix="recorder_throughput_"))
-    shown = sys.argv[1:] if argv is None else argv
-    report: dict[str, Any] = {
-        "command": shlex.join(["python", "-m", "bench.recorder_throughput", *shown]),
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "machine": (f"python {platform.python_version()} on {platform.machine()}, "
-                    f"{os.cpu_count()} cores, {get_rmw_implementation_identifier()}, "
-                    "LOCALHOST discovery"),
-    }
     try:
         report["run"] = run(args, work)
     except KeyboardInterrupt:

@@ -681,21 +681,27 @@ def _terminate(signum: int, frame: Any) -> None:
     raise SystemExit(128 + signum)  # unwinds through the runs' finally blocks
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Run both pipelines and print the report."""
-    args = parse_args(argv)
+def start_ros_benchmark(module: str, argv: list[str] | None) -> dict[str, Any]:
+    """For a benchmark that starts nodes: SIGTERM/SIGHUP unwind through its finally blocks,
+    its own contexts stay on this host; returns the report's command, date and machine."""
     signal.signal(signal.SIGTERM, _terminate)
     signal.signal(signal.SIGHUP, _terminate)
-    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"  # the monitor's contexts
-    log_dir = Path(tempfile.mkdtemp(prefix="sil_pipeline_"))
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     shown = sys.argv[1:] if argv is None else argv
-    report: dict[str, Any] = {
-        "command": shlex.join(["python", "-m", "bench.sil_pipeline", *shown]),
+    return {
+        "command": shlex.join(["python", "-m", module, *shown]),
         "date": datetime.now(UTC).isoformat(timespec="seconds"),
         "machine": (f"python {platform.python_version()} on {platform.machine()}, "
                     f"{os.cpu_count()} cores, {get_rmw_implementation_identifier()}, "
                     "LOCALHOST discovery"),
     }
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run both pipelines and print the report."""
+    args = parse_args(argv)
+    report = start_ros_benchmark("bench.sil_pipeline", argv)
+    log_dir = Path(tempfile.mkdtemp(prefix="sil_pipeline_"))
     try:
         report["realtime"] = realtime_run(args, log_dir)
         report["lockstep"] = lockstep_run(args, log_dir)
