@@ -151,10 +151,15 @@ LITERAL_OPTIONS = (
 )
 
 
-def _ablation(paper: Scenario) -> list[str]:
-    """Which literal reading breaks the loop: each option alone on top of preset paper."""
+def _ablation(paper: Scenario, literal: Scenario) -> list[str]:
+    """Which literal reading breaks the loop: each option alone on top of preset paper, with
+    the literal preset's (absent) output limits, as the paper has none."""
+    paper = replace(paper, command_limits=literal.command_limits)
     lines = ["## Which literal reading causes the divergence", "",
-             "Each option of `paper_literal` alone, on top of preset `paper`:", "",
+             "Each option of `paper_literal` alone, on top of preset `paper` without output "
+             "limits (the paper has none; with the controller's default limits, 500 N and "
+             "100 N m, the clipped commands keep CST and ST-TDE bounded under inertia "
+             "scaling):", "",
              "| option alone | " + " | ".join(LAW_TITLES[law] for law in LAW_NAMES) + " |",
              "|---" * (len(LAW_NAMES) + 1) + "|"]
     for label, apply in LITERAL_OPTIONS:
@@ -179,7 +184,7 @@ def write_reproduction(docs: Path) -> Path:
     lines = [HEADER, *_summary(results)]
     for preset, runs in results.items():
         lines += _preset_section(preset, runs, figures, docs)
-    lines += _ablation(load_scenario("paper"))
+    lines += _ablation(load_scenario("paper"), load_scenario("paper_literal"))
     page = docs / "reproduction.md"
     page.write_text("\n".join(lines).rstrip() + "\n")
     return page
