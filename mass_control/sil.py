@@ -84,6 +84,20 @@ def controller_arguments(scenario: Scenario, law: str) -> list[str]:
     return arguments
 
 
+def reference_arguments(args: argparse.Namespace) -> list[str]:
+    """Lockstep: one horizon covering the whole run, published at start-up.
+
+    A lockstep plant runs as fast as the loop allows (ten times real time with 50 Hz
+    odometry) and waits for the controller only; a reference node starved of CPU then fell
+    behind sim time and its 3 s horizon ran out under test load. The points are the same
+    0.1 s grid either way, so the numbers do not change.
+    """
+    if args.mode != "lockstep":
+        return []
+    return ["-p", f"horizon:={args.duration + 1.0}",
+            "-p", f"publish_rate_hz:={1.0 / (args.duration + 2.0)}"]
+
+
 def run_law(law: str, index: int, args: argparse.Namespace) -> Path:
     """One recorded SIL run; returns the bag directory."""
     bag = args.out / law
@@ -96,7 +110,7 @@ def run_law(law: str, index: int, args: argparse.Namespace) -> Path:
     progress = Progress(law, args.duration)
     try:
         group.start("recorder", "recorder", "-p", f"output:={bag}")
-        group.start("reference", "reference", *clock, *start)
+        group.start("reference", "reference", *clock, *start, *reference_arguments(args))
         group.start("controller", "controller", *clock, "-p", f"law:={law}",
                     *controller_arguments(args.loaded_scenario, law))
         monitor.activate("controller", STARTUP_TIMEOUT_S)

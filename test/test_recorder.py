@@ -104,7 +104,9 @@ def test_stopped_recorder_leaves_a_complete_bag(nodes, domain_id, tmp_path, sign
     for topic, counts in summary["topics"].items():
         assert counts["received"] == counts["written"], (topic, counts)
     assert summary["topics"]["/odom"]["written"] == steps
-    assert summary["topics"]["/wrench"]["written"] == steps
+    # One answer per step, plus the zero wrench the controller's odometry watchdog publishes
+    # once the plant has stopped (docs/reliability.md) if the recorder is still up by then.
+    assert summary["topics"]["/wrench"]["written"] in (steps, steps + 1)
     if topics:
         assert set(summary["topics"]) == {"/odom", "/wrench", "/clock"}
     else:
@@ -112,9 +114,9 @@ def test_stopped_recorder_leaves_a_complete_bag(nodes, domain_id, tmp_path, sign
                 "/reference"} <= set(summary["topics"])
     assert (bag / "metadata.yaml").exists() and not list(bag.glob("*.damaged"))
     assert odom_stamps(bag) == [k * STEP_NS for k in range(steps)]
-    wrenches = read_with_rosbags(bag)["/wrench"]
-    assert [ns_from_time(m.header.stamp) for _, m in wrenches] == \
-        [k * STEP_NS for k in range(steps)]
+    wrenches = [ns_from_time(m.header.stamp) for _, m in read_with_rosbags(bag)["/wrench"]]
+    assert wrenches[:steps] == [k * STEP_NS for k in range(steps)]
+    assert wrenches[steps:] in ([], [(steps - 1) * STEP_NS + 1])  # the watchdog's zero
 
 
 def test_killed_recorder_is_recovered(nodes, domain_id, tmp_path):

@@ -52,7 +52,9 @@ def test_lockstep_sil_bag_evaluates_to_the_offline_numbers(tmp_path):
     stamps = {"odom": [], "wrench": []}
     for topic, _, _, message in read_messages(out / "cst", ["odom", "wrench"]):
         stamps[topic.lstrip("/")].append(ns_from_time(message.header.stamp))
-    assert len(stamps["odom"]) == 11000
+    # Every sample recorded once; the plant re-publishes sample 0 until it is answered.
+    assert sorted(set(stamps["odom"])) == [k * 1_000_000 for k in range(11000)]
+    assert all(stamp == 0 for stamp in stamps["odom"][: len(stamps["odom"]) - 11000])
     # One answer per sample; after the plant stopped, the controller's odometry watchdog adds
     # a zero wrench stamped after the last sample (docs/reliability.md).
     sampled = set(stamps["odom"])
