@@ -226,7 +226,7 @@ class Player:
         self.publishers: dict[str, Any] = {}
         for plan in plans:
             qos = QoSProfile(
-                history=HistoryPolicy.KEEP_LAST, depth=plan.depth,
+                history=HistoryPolicy.KEEP_LAST, depth=args.depth or plan.depth,
                 reliability=(ReliabilityPolicy.RELIABLE if plan.reliable
                              else ReliabilityPolicy.BEST_EFFORT),
                 durability=(DurabilityPolicy.TRANSIENT_LOCAL if plan.transient_local
@@ -338,6 +338,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--wait-timeout", type=float, default=10.0, metavar="S",
                         help="longest wait for --wait-for-subscribers, then play anyway "
                              "with a warning (default 10)")
+    parser.add_argument("--depth", type=int, default=0, metavar="N",
+                        help="keep-last depth of every publisher instead of the recorded one "
+                             "(0: recorded); a deep history lets a loaded subscriber lose "
+                             "nothing")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
     return parser
 
@@ -352,6 +356,8 @@ def _check_args(args: argparse.Namespace) -> None:
     if args.wait_for_subscribers < 0:
         raise ReplayError(f"--wait-for-subscribers must be >= 0, got "
                           f"{args.wait_for_subscribers}", EXIT_USAGE)
+    if args.depth < 0:
+        raise ReplayError(f"--depth must be >= 0, got {args.depth}", EXIT_USAGE)
     if not (args.wait_timeout >= 0 and args.wait_timeout < float("inf")):
         raise ReplayError(f"--wait-timeout must be >= 0, got {args.wait_timeout}", EXIT_USAGE)
 

@@ -181,7 +181,7 @@ def test_truncated_bag_names_the_recovery(domain_id, tmp_path):
 
 
 @pytest.mark.parametrize("args", [["--rate", "0"], ["--remap", "nocolon"],
-                                  ["--topics", "/absent"]])
+                                  ["--topics", "/absent"], ["--depth", "-1"]])
 def test_bad_arguments_exit_2(domain_id, args):
     code, stderr, _ = run_replay(domain_id, TALKER, *args)
     assert code == 2, stderr

@@ -39,14 +39,16 @@ def test_open_loop_replay_reproduces_the_recorded_wrench(nodes, domain_id, tmp_p
     assert len(recorded) == 3000
     replayed = TopicRecorder(domain_id, {"wrench": (WrenchStamped, KEEP_ALL)})
     try:
-        # Depth 1000: the DDS layer keeps every sample while the Python loop is descheduled
-        # (with the default keep-last 10 a loaded machine dropped one now and then, and the
-        # law's history, so every later wrench, differed).
+        # Depth 1000 on both ends: DDS keeps every sample while a Python loop is descheduled
+        # (with keep-last 10 a loaded machine lost one now and then, in the controller's
+        # queue or the replay's writer history, and the law's history, so every later
+        # wrench, differed).
         nodes.start("controller", "controller", "--ros-args", "-p", "law:=st_tde",
                     "-p", "autostart:=true", "-p", "odom_queue_depth:=1000")
         replay = subprocess.run(
             [sys.executable, "-m", "mass_control.replay", str(run / "st_tde"), "--topics",
-             "odom", "reference", "--rate", "0.5", "--wait-for-subscribers", "1", "--quiet"],
+             "odom", "reference", "--rate", "0.5", "--wait-for-subscribers", "1", "--depth", "1000",
+             "--quiet"],
             cwd=REPO, env=child_env(domain_id), capture_output=True, text=True, timeout=120,
             stdin=subprocess.DEVNULL, check=False)
         assert replay.returncode == 0, output(replay)

@@ -69,11 +69,11 @@ def test_ctrl_c_stops_every_process_and_finalizes_the_bag(tmp_path):
                                env=child_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True, stdin=subprocess.DEVNULL)
     try:
-        deadline = time.monotonic() + 90
-        while not (out / "logs" / "ast_tde" / "plant.log").exists():
-            assert time.monotonic() < deadline, "the plant never started"
+        deadline = time.monotonic() + 120
+        # The run is under way once the recorder has flushed some chunks (every 0.2 s).
+        while sum(f.stat().st_size for f in (out / "ast_tde").glob("*.mcap")) < 200_000:
+            assert time.monotonic() < deadline and process.poll() is None, "no recording"
             time.sleep(0.2)
-        time.sleep(3.0)  # the run is under way
         process.send_signal(signal.SIGINT)
         _, stderr = process.communicate(timeout=60)
     finally:
