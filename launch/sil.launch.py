@@ -22,6 +22,12 @@ def generate_launch_description():
     duration = LaunchConfiguration("duration")
     scenario = LaunchConfiguration("scenario")
     use_sim_time = PythonExpression(["'", mode, "' == 'lockstep'"])
+    # Lockstep with a duration: one reference horizon covering the whole run, published at
+    # start-up, as `sil` does (a fast lockstep plant can outrun a starved reference node).
+    whole_run = ["'", mode, "' == 'lockstep' and ", duration, " > 0"]
+    horizon = PythonExpression([duration, " + 1.0 if ", *whole_run, " else 3.0"])
+    publish_rate = PythonExpression(["1.0 / (", duration, " + 2.0) if ", *whole_run,
+                                     " else 10.0"])
     gains = PathJoinSubstitution([FindPackageShare("mass_control"), "config", "laws",
                                   [law, ".yaml"]])
     return LaunchDescription([
@@ -36,7 +42,8 @@ def generate_launch_description():
         Node(package="mass_control", executable="plant", name="plant", output="screen",
              parameters=[{"mode": mode, "duration": duration, "scenario": scenario}]),
         Node(package="mass_control", executable="reference", name="reference",
-             output="screen", parameters=[{"use_sim_time": use_sim_time}]),
+             output="screen", parameters=[{"use_sim_time": use_sim_time, "horizon": horizon,
+                                           "publish_rate_hz": publish_rate}]),
         Node(package="mass_control", executable="controller", name="controller",
              output="screen",
              parameters=[gains, {"law": law, "autostart": True,
