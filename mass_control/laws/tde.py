@@ -77,7 +77,8 @@ class TimeDelayEstimationLaw(ControlLaw):
         h_0, h_1 = dt_s, self._h_1
         if self._scale_with_interval:
             ratio = h_0 / self.params.L
-            self.mbar = tuple(m * ratio for m in self.params.Mbar)
+            self.mbar = self.params.Mbar if ratio == 1.0 else tuple(
+                m * ratio for m in self.params.Mbar)
         acc_hat = tuple(
             2.0 * ((e0 - e1) / h_0 - (e1 - e2) / h_1) / (h_0 + h_1)
             for e0, e1, e2 in zip(eta, self._eta_1, self._eta_2)
