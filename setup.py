@@ -76,6 +76,7 @@ setup(
             'replay = mass_control.replay:main',
             'vessel_bridge = mass_control.vessel_bridge_node:main',
             'fake_vessel = mass_control.bridge.fake_vessel:main',
+            'frame_adapter = mass_control.frame_adapter_node:main',
         ],
     },
 )

@@ -42,3 +42,45 @@ def frd_from_flu(body_flu: Vec3) -> Vec3:
 def flu_from_frd(body_frd: Vec3) -> Vec3:
     """A body vector from FRD to FLU: the same map as :func:`frd_from_flu`."""
     return frd_from_flu(body_frd)
+
+
+# --- 3-D: whole odometry and wrench messages (the frame_adapter node) -------------------
+# A signed permutation (index, sign) per output axis: output[i] = sign * input[index].
+SignedPermutation = tuple[tuple[int, float], tuple[int, float], tuple[int, float]]
+NED_FROM_ENU: SignedPermutation = ((1, 1.0), (0, 1.0), (2, -1.0))  # its own inverse
+FRD_FROM_FLU: SignedPermutation = ((0, 1.0), (1, -1.0), (2, -1.0))  # its own inverse
+_SQRT_HALF = math.sqrt(0.5)
+# The same two maps as rotations (x, y, z, w): pi about (1, 1, 0)/sqrt(2), and pi about x.
+NED_FROM_ENU_Q = (_SQRT_HALF, _SQRT_HALF, 0.0, 0.0)
+FLU_FROM_FRD_Q = (1.0, 0.0, 0.0, 0.0)
+
+
+def permute(vector: Vec3, permutation: SignedPermutation) -> Vec3:
+    """A 3-vector in the other frame: positions ENU <-> NED, body vectors FLU <-> FRD."""
+    return tuple(sign * vector[index] for index, sign in permutation)
+
+
+def permute_covariance(covariance: list[float], permutation: SignedPermutation) -> list[float]:
+    """A row-major 6x6 covariance (two 3-blocks, e.g. linear and angular) in the other
+    frame: C' = B C B^T with B = diag(P, P)."""
+    six = [(index, sign) for index, sign in permutation]
+    six += [(index + 3, sign) for index, sign in permutation]
+    return [si * sj * covariance[6 * pi + pj] for pi, si in six for pj, sj in six]
+
+
+def quaternion_product(a: tuple[float, float, float, float],
+                       b: tuple[float, float, float, float]) -> tuple[float, float, float, float]:
+    """Hamilton product a b of (x, y, z, w) quaternions."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz)
+
+
+def ned_frd_orientation(q_enu_flu: tuple[float, float, float, float],
+                        ) -> tuple[float, float, float, float]:
+    """The body's orientation in NED/FRD from the same orientation given in ENU/FLU:
+    R_ned_frd = R_NED<-ENU R_enu_flu R_FLU<-FRD (an involution too, up to sign)."""
+    return quaternion_product(quaternion_product(NED_FROM_ENU_Q, q_enu_flu), FLU_FROM_FRD_Q)

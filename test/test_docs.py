@@ -3,6 +3,7 @@
 from ros_harness import REPO
 
 from mass_control.controller_node import common_parameters, law_parameter_specs
+from mass_control.frame_adapter_node import ADAPTER_PARAMETERS
 from mass_control.laws import LAW_NAMES
 from mass_control.recorder_node import RECORDER_PARAMETERS
 from mass_control.reference_node import REFERENCE_PARAMETERS
@@ -22,9 +23,10 @@ def test_every_node_parameter_is_documented():
     assert not missing, f"docs/nodes.md does not mention {missing}"
 
 
-def test_every_bridge_parameter_is_documented():
+def test_every_bridge_and_adapter_parameter_is_documented():
     page = (REPO / "docs" / "vessel-bridge.md").read_text()
-    missing = sorted(spec.name for spec in BRIDGE_PARAMETERS if f"`{spec.name}`" not in page)
+    missing = sorted(spec.name for spec in [*BRIDGE_PARAMETERS, *ADAPTER_PARAMETERS]
+                     if f"`{spec.name}`" not in page)
     assert not missing, f"docs/vessel-bridge.md does not mention {missing}"
 
 

@@ -88,3 +88,56 @@ def test_earth_velocity_agrees_in_both_conventions():
         np.testing.assert_allclose(np.subtract(moved_ned[:2], pose_ned[:2]), velocity_ned[:2],
                                    rtol=0, atol=1e-12)
         assert _angle_difference(moved_ned[2] - pose_ned[2], velocity_ned[2]) < ROUND_OFF
+
+
+# --- 3-D ---------------------------------------------------------------------------------
+
+def _rotate(q, v):
+    """v rotated by the unit quaternion q (x, y, z, w)."""
+    from mass_sim.frames import quaternion_product
+    x, y, z, w = q
+    rotated = quaternion_product(quaternion_product(q, (*v, 0.0)), (-x, -y, -z, w))
+    return rotated[:3]
+
+
+def test_orientation_conversion_agrees_with_the_planar_yaw():
+    from mass_sim.frames import ned_frd_orientation
+    from mass_sim.kinematics import quaternion_to_yaw, yaw_to_quaternion
+    for yaw_e in np.linspace(-3.0, 3.0, 13):
+        q_ned = ned_frd_orientation(yaw_to_quaternion(float(yaw_e)))
+        assert abs(q_ned[0]) < 1e-15 and abs(q_ned[1]) < 1e-15  # still a pure yaw
+        assert _angle_difference(quaternion_to_yaw(q_ned), ned_pose_from_enu(
+            (0.0, 0.0, float(yaw_e)))[2]) < ROUND_OFF
+
+
+def test_orientation_conversion_maps_body_axes_physically():
+    """A tilted ship: its FRD forward and down axes, seen in NED, are its FLU forward and
+    up axes seen in ENU, converted (and the result is a unit quaternion)."""
+    from mass_sim.frames import FRD_FROM_FLU, NED_FROM_ENU, ned_frd_orientation, permute
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        q = rng.normal(size=4)
+        q_enu = tuple(float(c) for c in q / np.linalg.norm(q))
+        q_ned = ned_frd_orientation(q_enu)
+        assert abs(sum(c * c for c in q_ned) - 1.0) < 1e-12
+        for body_flu in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)):
+            in_enu = _rotate(q_enu, body_flu)
+            in_ned = _rotate(q_ned, permute(body_flu, FRD_FROM_FLU))
+            np.testing.assert_allclose(in_ned, permute(in_enu, NED_FROM_ENU), atol=1e-12)
+
+
+def test_covariance_conversion_is_the_sandwich_product():
+    from mass_sim.frames import FRD_FROM_FLU, NED_FROM_ENU, permute_covariance
+    rng = np.random.default_rng(6)
+    a = rng.normal(size=(6, 6))
+    covariance = (a @ a.T).ravel().tolist()
+    for permutation in (NED_FROM_ENU, FRD_FROM_FLU):
+        p = np.zeros((3, 3))
+        for row, (index, sign) in enumerate(permutation):
+            p[row, index] = sign
+        b = np.kron(np.eye(2), p)
+        expected = b @ np.asarray(covariance).reshape(6, 6) @ b.T
+        np.testing.assert_array_equal(np.asarray(permute_covariance(covariance, permutation)),
+                                      expected.ravel())
+        assert permute_covariance(permute_covariance(covariance, permutation),
+                                  permutation) == covariance

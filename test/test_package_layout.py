@@ -137,7 +137,8 @@ def test_installed_simulate_help_runs(colcon_install):
 
 
 @pytest.mark.parametrize('name', ['plant', 'controller', 'reference', 'recorder', 'evaluate',
-                                  'sil', 'replay', 'simulate', 'vessel_bridge', 'fake_vessel'])
+                                  'sil', 'replay', 'simulate', 'vessel_bridge', 'fake_vessel',
+                                  'frame_adapter'])
 def test_install_has_node_executables(colcon_install, name):
     exe = colcon_install / PKG / 'lib' / PKG / name
     assert exe.is_file() and os.access(exe, os.X_OK), f'{exe} missing or not executable'
