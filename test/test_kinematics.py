@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from mass_sim.frames import quaternion_product
 from mass_sim.kinematics import (
     body_from_earth,
     earth_from_body,
@@ -142,15 +143,6 @@ def test_yaw_quaternion_yaw_round_trip_over_minus_pi_to_pi():
         assert quaternion_to_yaw(yaw_to_quaternion(psi)) == pytest.approx(psi, abs=1e-14)
 
 
-def _quaternion_product(a, b):
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return (aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-            aw * bw - ax * bx - ay * by - az * bz)
-
-
 def _axis_quaternion(axis, angle):
     components = [0.0, 0.0, 0.0]
     components[axis] = math.sin(0.5 * angle)
@@ -164,8 +156,8 @@ def test_quaternion_to_yaw_keeps_yaw_of_zyx_quaternion_with_roll_and_pitch():
         pitch = rng.uniform(-1.3, 1.3)  # away from the gimbal lock at +-pi/2
         roll = rng.uniform(-math.pi, math.pi)
         # ZYX: q = q_z(yaw) q_y(pitch) q_x(roll).
-        q = _quaternion_product(_axis_quaternion(2, yaw),
-                                _quaternion_product(_axis_quaternion(1, pitch),
+        q = quaternion_product(_axis_quaternion(2, yaw),
+                                quaternion_product(_axis_quaternion(1, pitch),
                                                     _axis_quaternion(0, roll)))
         # Compare as angles: yaw near +-pi may come back on the other end.
         assert abs(wrap_to_pi(quaternion_to_yaw(q) - yaw)) < 1e-12
