@@ -66,9 +66,10 @@ def test_lockstep_sil_with_slower_odometry_equals_offline_and_tracks(tmp_path, r
 
 
 def test_saturation_over_dds_is_the_offline_saturated_run(nodes, domain_id):
-    """30 m / 1 rad initial error, 100 N / 10 N m limits: every wrench within them, and the
-    lockstep run equal to the offline run with the same limits."""
-    limits = CommandLimits((100.0, 100.0, 10.0))
+    """30 m / 1 rad initial error, 5 N / 0.5 N m limits and 20 N/s, 20 N/s, 2 N m/s rate
+    limits: every wrench within them, and the lockstep run equal to the offline run with
+    the same limits."""
+    limits = CommandLimits((5.0, 5.0, 0.5), max_rate=(20.0, 20.0, 2.0))
     initial = (30.0, -30.0, 1.0)
     recorder = TopicRecorder(domain_id, {"wrench": (WrenchStamped, QoSProfile(
         depth=20000, reliability=ReliabilityPolicy.RELIABLE))})
@@ -78,7 +79,10 @@ def test_saturation_over_dds_is_the_offline_saturated_run(nodes, domain_id):
                     "-p", "autostart:=true", "-p", "use_sim_time:=true",
                     "-p", f"max_force_x:={limits.max_abs[0]}",
                     "-p", f"max_force_y:={limits.max_abs[1]}",
-                    "-p", f"max_torque_z:={limits.max_abs[2]}")
+                    "-p", f"max_torque_z:={limits.max_abs[2]}",
+                    "-p", f"max_force_rate_x:={limits.max_rate[0]}",
+                    "-p", f"max_force_rate_y:={limits.max_rate[1]}",
+                    "-p", f"max_torque_rate_z:={limits.max_rate[2]}")
         recorder.wait_for_publishers("wrench", 1, timeout=40)
         nodes.start("plant", "plant", "--ros-args", "-p", "duration:=5.0",
                     "-p", f"initial_eta:=[{', '.join(map(str, initial))}]",
@@ -91,6 +95,11 @@ def test_saturation_over_dds_is_the_offline_saturated_run(nodes, domain_id):
     tau = np.asarray([by_stamp[k * 1_000_000] for k in range(5000)])
     assert (np.abs(tau) <= np.asarray(limits.max_abs) * (1 + 1e-12)).all()
     assert (np.abs(tau) == np.asarray(limits.max_abs)).sum() > 100  # the limits did act
+    steps = np.abs(np.diff(tau, axis=0))
+    rate_step = np.asarray(limits.max_rate) * 1e-3  # per 1 ms sample
+    assert (steps <= rate_step * (1 + 1e-9)).all()
+    assert (steps >= rate_step * (1 - 1e-9)).any()  # the rate limit did act too
+    assert tau[0].tolist() == [0.0, 0.0, 0.0]  # rate limited: the first command is zero
     paper = load_scenario("paper")
     scenario = paper.__class__(**{**paper.__dict__, "command_limits": limits,
                                   "plant": paper.plant.__class__(**{
