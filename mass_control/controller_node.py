@@ -8,7 +8,7 @@ message, with the message stamps as the only time base. Commands are published o
 the node is active; ``autostart:=true`` configures and activates it at start-up.
 
 Safety contract (docs/reliability.md), all in :class:`ControllerCore`: bad odometry is
-answered with a zero wrench, no valid odometry for ``odom_timeout`` (own steady clock) makes
+answered with a zero wrench, no valid odometry for ``odom_timeout`` (own clock) makes
 it publish a zero wrench (stamped with its ROS clock) at once and then every second, the
 wrench is saturated and rate limited, and every fault and recovery is published on
 ``/diagnostics`` at once.
@@ -66,7 +66,8 @@ def common_parameters() -> list[ParameterSpec]:
                       kind="str"),
         ParameterSpec("autostart", False, "configure and activate at start-up", kind="bool"),
         ParameterSpec("odom_timeout", 0.5, "no valid odometry for this long [s] (own steady "
-                      "clock): fault, zero wrench; also the stamp gap that restarts the law",
+                      "clock; sim time under use_sim_time): fault, zero wrench; also the "
+                      "stamp gap that restarts the law",
                       strictly_positive=True),
         ParameterSpec("odom_queue_depth", 10, "odometry subscription depth (keep last); raise "
                       "it when replaying faster than the controller keeps up", kind="int",
@@ -119,6 +120,7 @@ class ControllerNode(LifecycleNode):
         self._reported_state = self.core.guard.state
         self._last_watchdog_zero_ns: int | None = None
         self._last_stamp_ns = -1  # the newest stamp of any wrench published
+        self._sim_time = bool(self.get_parameter("use_sim_time").value)
         self._wrench_encoder = StampedEncoder(self.params["child_frame_id"], 6)
         self._vector_encoder = StampedEncoder(self.params["frame_id"], 3)
         self._outputs: dict[str, Any] = {}
@@ -195,8 +197,10 @@ class ControllerNode(LifecycleNode):
         except ValueError:
             self.counters["bad_message"] += 1
             return
-        answer = self.core.on_odometry(stamp_ns, frame_id, child_frame_id, sample,
-                                       time.monotonic_ns())
+        # Receipt time for the timeout: under use_sim_time the sample's own stamp (sim time;
+        # the node's ROS clock follows /clock only at the service ticks and lags).
+        received_ns = stamp_ns if self._sim_time else time.monotonic_ns()
+        answer = self.core.on_odometry(stamp_ns, frame_id, child_frame_id, sample, received_ns)
         if answer is not None:
             self.publish(answer)
         self.report_transition()
@@ -223,7 +227,7 @@ class ControllerNode(LifecycleNode):
         """Odometry timed out: a zero wrench at once, then once a second, stamped with this
         node's ROS clock (nothing is being answered), but always after the last stamp sent,
         so that it is never taken for an answer (sim time stands still when a plant stops)."""
-        now_ns = time.monotonic_ns()
+        now_ns = self.timeout_clock_ns()
         if self._outputs and self._outputs["wrench"].is_activated \
                 and self.core.guard.poll(now_ns):
             last = self._last_watchdog_zero_ns
@@ -233,10 +237,23 @@ class ControllerNode(LifecycleNode):
                 self.publish(Answer(stamp_ns, ZERO, self.core.guard.reason))
         self.report_transition()
 
+    def timeout_clock_ns(self) -> int:
+        """The clock ``odom_timeout`` runs on [ns]: steady (monotonic) in real time; the ROS
+        clock under use_sim_time, so that a lockstep plant that pauses is not a fault (it
+        lags sim time, so it can only under-report the time since the last sample)."""
+        if self._sim_time:
+            return self.get_clock().now().nanoseconds
+        return time.monotonic_ns()
+
     def report_transition(self) -> None:
-        """Publish /diagnostics at once when the state changed (fault, recovery)."""
-        if self.core.guard.state != self._reported_state:
-            self._reported_state = self.core.guard.state
+        """Publish /diagnostics (and log) at once when the state changed (fault, recovery)."""
+        state = self.core.guard.state
+        if state != self._reported_state:
+            if state == FAULT:
+                self.get_logger().warning(f"fault: {self.core.guard.reason}; zero wrench")
+            elif self._reported_state == FAULT:
+                self.get_logger().info("recovered: valid odometry again, law restarted")
+            self._reported_state = state
             self.report()
 
     def report(self) -> None:

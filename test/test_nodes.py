@@ -20,7 +20,10 @@ def test_lockstep_run_equals_the_offline_simulation(nodes, domain_id, law):
     recorder = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL),
                                          "wrench": (WrenchStamped, KEEP_ALL)})
     try:
-        nodes.start("reference", "reference", "--ros-args", "-p", "use_sim_time:=true")
+        # One horizon for the whole run, as sil does: a starved reference node cannot fall
+        # behind the lockstep plant.
+        nodes.start("reference", "reference", "--ros-args", "-p", "use_sim_time:=true",
+                    "-p", "horizon:=11.0", "-p", "publish_rate_hz:=0.05")
         nodes.start("controller", "controller", "--ros-args", "-p", "use_sim_time:=true",
                     "-p", f"law:={law}", "-p", "autostart:=true")
         recorder.wait_for_publishers("wrench", 1, timeout=30)
