@@ -157,7 +157,6 @@ class PlantNode(Node):
             return
         if self.clock_publisher is not None:
             self.clock_publisher.publish(encode_clock(stamp_ns))
-        self.counters["samples"] += 1
         self.odom_publisher.publish(self._odometry.encode(stamp_ns,
                                                           odometry_from_state(self.state)))
         state = self.state
@@ -185,8 +184,10 @@ class PlantNode(Node):
     def integrate(self, step: int, stamp_ns: int) -> None:
         """Advance the state by one step with the held command (body wrench -> earth)."""
         tau = self.hold.command(stamp_ns)
-        if self.hold.stamp_ns == stamp_ns:
-            self.counters["same_step"] += 1
+        if self.is_sampled(step):
+            self.counters["samples"] += 1
+            if self.hold.stamp_ns == stamp_ns:
+                self.counters["same_step"] += 1
         u_earth = command_from_body_wrench(self.state[2], tau)
         self.state = self.plant.step(step * self.dt_s, self.state, u_earth, self.dt_s)
         self.counters["steps"] += 1
@@ -266,7 +267,6 @@ class PlantNode(Node):
                 self.get_logger().error(f"lockstep: no wrench answered the first odometry within "
                                         f"{self.params['startup_timeout']} s; exiting")
                 return False
-            self.counters["samples"] -= 1  # the same sample again
             self.publish_sample(0, 0)
             self.executor_for_services.spin_once(timeout_sec=0.0)
         return True
