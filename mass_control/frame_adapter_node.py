@@ -16,11 +16,10 @@ import sys
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3, WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
 from mass_control.ros.diagnostics import OK, WARN, diagnostic_array
-from mass_control.ros.node_main import run_node
+from mass_control.ros.node_main import run_node, spin_plain
 from mass_control.ros.parameters import ParameterSpec, declare_parameters
 from mass_control.ros.qos import CONTROL_QOS
 from mass_sim.frames import (
@@ -105,16 +104,9 @@ class FrameAdapterNode(Node):
             else "messages in unexpected frames dropped", self.counters))
 
 
-def spin_adapter(node: FrameAdapterNode) -> None:
-    """A plain executor: INS rates (up to a few hundred Hz)."""
-    executor = SingleThreadedExecutor(context=node.context)
-    executor.add_node(node)
-    executor.spin()
-
-
 def main() -> int:
     """Entry point of the ``frame_adapter`` executable."""
-    return run_node("frame_adapter", FrameAdapterNode, spin_adapter)
+    return run_node("frame_adapter", FrameAdapterNode, spin_plain)
 
 
 if __name__ == "__main__":

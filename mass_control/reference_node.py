@@ -10,14 +10,13 @@ from __future__ import annotations
 
 import sys
 
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from mass_control.reference import CircleTrajectory
 from mass_control.reference_horizon import horizon_points
 from mass_control.ros.messages import trajectory_message
-from mass_control.ros.node_main import run_node
+from mass_control.ros.node_main import run_node, spin_plain
 from mass_control.ros.parameters import ParameterSpec, declare_parameters
 from mass_control.ros.qos import REFERENCE_QOS
 
@@ -65,16 +64,9 @@ class ReferenceNode(Node):
                                                   self.params["joint_name"]))
 
 
-def spin_reference(node: ReferenceNode) -> None:
-    """A plain executor: a few messages a second."""
-    executor = SingleThreadedExecutor(context=node.context)
-    executor.add_node(node)
-    executor.spin()
-
-
 def main() -> int:
     """Entry point of the ``reference`` executable."""
-    return run_node("reference", ReferenceNode, spin_reference)
+    return run_node("reference", ReferenceNode, spin_plain)
 
 
 if __name__ == "__main__":

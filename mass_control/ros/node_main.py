@@ -11,12 +11,20 @@ import sys
 from collections.abc import Callable
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
 from mass_sim.validation import ConfigurationError
 
 EXIT_CONFIGURATION_ERROR = 2
+
+
+def spin_plain(node: Node) -> None:
+    """A plain single-threaded executor on the node's context, for nodes that handle a few
+    hundred messages a second at most (reference, frame_adapter)."""
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    executor.spin()
 
 
 def run_node(executable: str, build: Callable[[], Node],
