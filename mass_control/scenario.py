@@ -12,9 +12,10 @@ A scenario file has the keys ``description``, ``plant`` (validated by
 :class:`EnvironmentSettings`; absent: calm) and ``sensors`` (:class:`SensorParameters`;
 absent: perfect measurements). :data:`OVERRIDES` names what the commands' flags and the
 nodes' parameters may change in a loaded scenario (``--sea-state``, ``--seed``,
-``--inertia-scale``, ``--damping-scale``). Law gains come from ``config/laws/<law>.yaml``, a ROS 2
-parameter file (``/**: ros__parameters: ...``), overridden by the scenario. Every section is
-validated when the file is loaded; an unknown key is refused with its name.
+``--inertia-scale``, ``--damping-scale``, ``--sensors``). Law gains come from
+``config/laws/<law>.yaml``, a ROS 2 parameter file (``/**: ros__parameters: ...``),
+overridden by the scenario. Every section is validated when the file is loaded; an unknown
+key is refused with its name.
 """
 
 from __future__ import annotations
@@ -33,9 +34,13 @@ from mass_control.laws import LAW_NAMES, ControlLaw, make_law
 from mass_control.laws.registry import law_entry
 from mass_control.reference.trajectory import CircleTrajectory, trajectory_from_mapping
 from mass_sim.config_files import available, config_file, load_yaml_mapping
+from mass_sim.environment.scaling import FroudeScale
+from mass_sim.environment.seeds import stream_sequence
 from mass_sim.environment.settings import EnvironmentSettings
 from mass_sim.scenario import PlantScenario, plant_scenario_from_mapping
+from mass_sim.sensors.model import SensorModel
 from mass_sim.sensors.parameters import SensorParameters
+from mass_sim.sensors.presets import PRESETS
 from mass_sim.validation import (
     ConfigurationError,
     finite_float,
@@ -69,6 +74,7 @@ OVERRIDES: dict[str, tuple[str, ...]] = {
     "seed": ("environment", "seed"),
     "inertia_scale": ("plant", "mismatch", "inertia_factor"),
     "damping_scale": ("plant", "mismatch", "damping_factor"),
+    "sensors": ("sensors", "preset"),
 }
 
 
@@ -81,6 +87,9 @@ def add_override_arguments(parser: argparse.ArgumentParser) -> None:
                         help="plant inertia / nominal (model mismatch; controllers keep 1)")
     parser.add_argument("--damping-scale", type=float, default=None,
                         help="plant damping / nominal (model mismatch)")
+    parser.add_argument("--sensors", default=None, metavar="PRESET",
+                        help=f"sensor preset {list(PRESETS)} of the odometry the controller "
+                             "receives (default: the scenario's)")
 
 
 def override_values(args: argparse.Namespace) -> dict[str, Any]:
@@ -124,6 +133,16 @@ class Scenario:
     def environment(self) -> EnvironmentSettings:
         """The scenario's sea (calm when the file has none)."""
         return self.plant.environment
+
+    def make_sensor(self, dt_s: float | None = None) -> SensorModel | None:
+        """The seeded sensor model of a plant stepping every ``dt_s`` [s] (default: the
+        scenario's step), from the scenario seed's sensors stream at the vessel's scale;
+        None with perfect sensors (the odometry is then the true state, bit for bit)."""
+        if self.sensors.is_perfect:
+            return None
+        return SensorModel(self.sensors, FroudeScale(self.plant.vessel.scale),
+                           stream_sequence(self.environment.seed, "sensors"),
+                           self.plant.dt_s if dt_s is None else dt_s)
 
     def law_parameters(self, law: str) -> dict[str, Any]:
         """The gains of ``law``: ``config/laws/<law>.yaml`` with this scenario's overrides."""

@@ -35,15 +35,17 @@ def simulate_law(scenario: Scenario, law: str, duration_s: float | None = None,
                  dt_s: float | None = None,
                  schedule: SampleSchedule | None = None) -> ClosedLoopRun:
     """One offline run of ``law`` in ``scenario`` (its duration and dt unless given; the law
-    sampled at every step unless ``schedule`` says otherwise)."""
+    sampled at every step unless ``schedule`` says otherwise, on the scenario's sensors)."""
+    dt_s = scenario.plant.dt_s if dt_s is None else dt_s
     return run_closed_loop(
         scenario.plant.build_plant(), scenario.make_law(law), scenario.trajectory,
         scenario.plant.initial_state,
         duration_s=scenario.duration_s if duration_s is None else duration_s,
-        dt_s=scenario.plant.dt_s if dt_s is None else dt_s,
+        dt_s=dt_s,
         limits=scenario.limits,
         command_limits=scenario.command_limits,
         schedule=schedule,
+        sensor=scenario.make_sensor(dt_s),
     )
 
 

@@ -12,8 +12,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from mass_sim.config_files import config_file
+from mass_sim.config_files import config_file, load_yaml_mapping
 from mass_sim.disturbance import disturbance_from_mapping
+from mass_sim.environment.loads.hull_description import HullDescription
 from mass_sim.environment.settings import EnvironmentSettings
 from mass_sim.integrator import State
 from mass_sim.model import CORIOLIS_FORMS, ShipModel
@@ -28,6 +29,7 @@ from mass_sim.validation import (
 from mass_sim.vessel import VesselParameters
 
 CALM = EnvironmentSettings()  # no sea: what a scenario without an environment section has
+NO_HULL = HullDescription()  # no windage, no wave tables: no loads but the current
 PLANT_KEYS = ("dt_s", "vessel", "coriolis", "disturbance", "mismatch", "initial_state")
 
 
@@ -43,17 +45,22 @@ class PlantScenario:
     initial_state: State
     dt_s: float
     environment: EnvironmentSettings = CALM
+    hull: HullDescription = NO_HULL
 
     def nominal_model(self) -> ShipModel:
         """The model as the controller knows it (no mismatch)."""
         return ShipModel(self.vessel, self.coriolis)
 
     def build_plant(self) -> Plant:
-        """The simulated ship: vessel scaled by the mismatch factors, with its disturbance."""
+        """The simulated ship: vessel scaled by the mismatch factors, with its disturbance
+        and, in a sea, the environment's current and the loads on its hull (the hull's loads
+        are not scaled by the mismatch: they come from its shape, not its model)."""
         true_vessel = self.vessel.scaled(self.inertia_factor, self.damping_factor)
+        environment = self.environment.build(self.vessel.scale, self.dt_s)
+        loads = None if environment is None else self.hull.loads(environment,
+                                                                 self.environment.loads)
         return Plant(ShipModel(true_vessel, self.coriolis),
-                     disturbance_from_mapping(self.disturbance, true_vessel),
-                     self.environment.build(self.vessel.scale, self.dt_s))
+                     disturbance_from_mapping(self.disturbance, true_vessel), environment, loads)
 
 
 def plant_scenario_from_mapping(mapping: Mapping[str, Any],
@@ -61,7 +68,9 @@ def plant_scenario_from_mapping(mapping: Mapping[str, Any],
     """Validate the ``plant`` section of a scenario file."""
     require_keys(mapping, PLANT_KEYS, where)
     vessel_name = mapping.get("vessel", "paper_mass")
-    vessel = VesselParameters.from_yaml(config_file("vessels", vessel_name))
+    vessel_path = config_file("vessels", vessel_name)
+    vessel_file = load_yaml_mapping(vessel_path)
+    vessel = VesselParameters.from_mapping(vessel_file, where=str(vessel_path))
     mismatch = sub_mapping(mapping, "mismatch", where)
     require_keys(mismatch, ("inertia_factor", "damping_factor"), f"{where}.mismatch")
     initial = sub_mapping(mapping, "initial_state", where)
@@ -81,6 +90,7 @@ def plant_scenario_from_mapping(mapping: Mapping[str, Any],
                                     f"{where}.mismatch.damping_factor", strictly_positive=True),
         initial_state=eta + eta_dot,
         dt_s=finite_float(mapping.get("dt_s", 0.001), f"{where}.dt_s", strictly_positive=True),
+        hull=HullDescription.from_mapping(vessel_file, vessel_path.parent, str(vessel_path)),
     )
     scenario.build_plant()  # validates the disturbance section now, not mid-run
     return scenario

@@ -20,6 +20,9 @@ from mass_sim.config_files import load_yaml_mapping
 from mass_sim.validation import ConfigurationError, finite_float, finite_vector, require_keys
 
 Coefficients = tuple[float, float, float]
+# Sections of a vessel file that describe the hull for the environmental loads, read by
+# mass_sim.environment.loads.hull_description (not model parameters).
+HULL_SECTIONS = ("hull", "windage", "wave_tables")
 
 
 @dataclass(frozen=True)
@@ -51,7 +54,7 @@ class VesselParameters:
     def from_mapping(cls, mapping: Mapping[str, Any], where: str = "vessel") -> VesselParameters:
         """Build from a mapping with exactly the dataclass fields, validating every value."""
         names = [f.name for f in fields(cls)]
-        require_keys(mapping, names, where)
+        require_keys(mapping, [*names, *HULL_SECTIONS], where)
         missing = [name for name in names if name not in mapping and name != "scale"]
         if missing:
             raise ConfigurationError(f"{where}: missing parameter(s) {missing}")

@@ -95,19 +95,20 @@ def test_every_override_has_a_command_line_flag_and_the_json_says_which_sea():
     result = subprocess.run(
         [sys.executable, "-m", "mass_control.simulate", "--law", "cst", "--duration", "11",
          "--sea-state", "2", "--seed", "5", "--inertia-scale", "1.3", "--damping-scale", "0.9",
-         "--json"], cwd=REPO, env=child_env(), capture_output=True, text=True, timeout=120,
+         "--sensors", "rtk", "--json"], cwd=REPO, env=child_env(), capture_output=True, text=True, timeout=120,
         stdin=subprocess.DEVNULL, check=False)
     assert result.returncode == 0, result.stderr
     document = json.loads(result.stdout)
     assert document["sea_state"] == 2 and document["seed"] == 5
     [run] = document["runs"]
     expected = run_summary(simulate_law(load_scenario("paper", {
-        "sea_state": 2, "seed": 5, "inertia_scale": 1.3, "damping_scale": 0.9}), "cst",
+        "sea_state": 2, "seed": 5, "inertia_scale": 1.3, "damping_scale": 0.9,
+        "sensors": "rtk"}), "cst",
         duration_s=11.0))
     assert run["effort_eq32"] == expected["effort_eq32"]
     assert set(run["disturbance_rms"]) == {"x", "y", "psi"}
     assert all(value > 0.0 for value in run["disturbance_rms"].values())
-    assert set(OVERRIDES) == {"sea_state", "seed", "inertia_scale", "damping_scale"}
+    assert set(OVERRIDES) == {"sea_state", "seed", "inertia_scale", "damping_scale", "sensors"}
 
 
 def test_disturbance_rms_is_the_rms_of_the_applied_force():

@@ -21,15 +21,16 @@ import numpy as np
 from mass_control.analysis.divergence import DivergenceLimits
 from mass_control.analysis.run_outcome import RunOutcome
 from mass_control.analysis.series import RunSeries
-from mass_control.controller.heading import initial_turn
+from mass_control.controller.heading import HeadingContinuity, initial_turn
 from mass_control.controller.limits import DEFAULT_LIMITS, CommandLimits, LimitedLaw
 from mass_control.laws import ControlLaw
 from mass_control.laws.tde import TimeDelayEstimationLaw
 from mass_control.offline.sampling import SampleSchedule
 from mass_control.reference.trajectory import Trajectory
 from mass_sim.integrator import State
-from mass_sim.measurement import command_from_body_wrench
+from mass_sim.measurement import OdometrySample, command_from_body_wrench
 from mass_sim.plant import Plant
+from mass_sim.sensors.model import SensorModel
 from mass_sim.timing import NANOSECONDS, stamp_to_seconds
 
 
@@ -45,25 +46,29 @@ def run_closed_loop(plant: Plant, law: ControlLaw, trajectory: Trajectory,
                     initial_state: State, duration_s: float, dt_s: float,
                     limits: DivergenceLimits | None = None,
                     command_limits: CommandLimits = DEFAULT_LIMITS,
-                    schedule: SampleSchedule | None = None) -> ClosedLoopRun:
+                    schedule: SampleSchedule | None = None,
+                    sensor: SensorModel | None = None) -> ClosedLoopRun:
     """Integrate n = round(duration / dt) steps, stepping the law at ``schedule``'s steps
-    (every one by default); stop at the first divergent sample."""
+    (every one by default) on the odometry of ``sensor`` (None: the true state); stop at the
+    first divergent sample."""
     limits = limits or DivergenceLimits()
     dt_ns = round(dt_s * NANOSECONDS)
     steps = round(duration_s / dt_s)
     sample_steps = set((schedule or SampleSchedule()).steps(steps))
     with_tde = isinstance(law, TimeDelayEstimationLaw)
     limited = LimitedLaw(law, command_limits)
+    heading = HeadingContinuity()
     rows: list[tuple] = []
     state = tuple(initial_state)
     tau: tuple[float, ...] = (0.0, 0.0, 0.0)
     diverged_at_s = reason = None
-    turn: float | None = None  # the measured yaw's whole turns, chosen at the first sample
+    turn: float | None = None  # the true yaw's whole turns, chosen at the first sample
     limited.reset()
     started = time.perf_counter()
     for step in range(steps):
         stamp_ns = step * dt_ns
         t_s = stamp_to_seconds(stamp_ns)
+        load = plant.prepare_step(t_s, state, dt_s)
         if step in sample_steps:
             eta, eta_dot = state[:3], state[3:]
             reference = trajectory.sample(t_s)
@@ -71,11 +76,17 @@ def run_closed_loop(plant: Plant, law: ControlLaw, trajectory: Trajectory,
                 turn = initial_turn(eta[2], reference[0][2])
             if turn:
                 eta = (eta[0], eta[1], eta[2] + turn)
-            tau = limited.step(stamp_ns, eta, eta_dot, reference)
-            u = command_from_body_wrench(eta[2], tau)
+            if sensor is None:
+                tau = limited.step(stamp_ns, eta, eta_dot, reference)
+            else:
+                tau = _step_on_odometry(limited, heading, sensor.measure(step, state), stamp_ns,
+                                        reference, tau)
+            u = command_from_body_wrench(state[2], tau) if sensor else \
+                command_from_body_wrench(eta[2], tau)
             k1, k2 = law.gains
+            d = plant.disturbance.force_earth(t_s, eta[2], eta_dot)
             row = (t_s, eta, eta_dot, reference[0], reference[1], u, law.sliding_surface, k1,
-                   k2, plant.disturbance.force_earth(t_s, eta[2], eta_dot))
+                   k2, (d[0] + load[0], d[1] + load[1], d[2] + load[2]))
             if with_tde:
                 eta_ddot = plant.acceleration(t_s, state, u)
                 row += (law.tde_estimate, law.perturbation(eta, eta_dot, eta_ddot, u))
@@ -86,12 +97,29 @@ def run_closed_loop(plant: Plant, law: ControlLaw, trajectory: Trajectory,
                 diverged_at_s = t_s
                 break
         else:
+            if sensor is not None:
+                sensor.record(step, state)
             u = command_from_body_wrench(state[2], tau)
-        state = plant.step(t_s, state, u, dt_s)
+        state = plant.advance(t_s, state, u, dt_s)
     wall_s = time.perf_counter() - started
     return ClosedLoopRun(law=law.name, dt_s=dt_s, duration_s=duration_s,
                          series=_series_from_rows(rows, with_tde), wall_s=wall_s,
                          diverged_at_s=diverged_at_s, divergence_reason=reason)
+
+
+def _step_on_odometry(limited: LimitedLaw, heading: HeadingContinuity,
+                      sample: OdometrySample | None, stamp_ns: int,
+                      reference: tuple, tau: tuple[float, ...]) -> tuple[float, ...]:
+    """The body wrench on a measured sample, as the controller core computes it (the yaw
+    continued by :class:`HeadingContinuity`); a lost sample keeps the held ``tau``."""
+    if sample is None:
+        return tau
+    eta, eta_dot, psi_d = heading.measure(sample, reference[0][2])
+    position_d = reference[0]
+    reference = ((position_d[0], position_d[1], psi_d), *reference[1:])
+    tau = limited.step(stamp_ns, eta, eta_dot, reference)
+    heading.commit(eta[2], psi_d)
+    return tau
 
 
 _VECTOR_FIELDS = ("eta", "eta_dot", "eta_d", "eta_d_dot", "u_earth", "sliding_surface", "k1",

@@ -103,7 +103,8 @@ def scenario_parameter() -> ParameterSpec:
 
 
 def scenario_override_parameters() -> list[ParameterSpec]:
-    """``sea_state``, ``seed``, ``inertia_scale``, ``damping_scale``: what the commands' flags
+    """``sea_state``, ``seed``, ``inertia_scale``, ``damping_scale``, ``sensors``: what the
+    commands' flags
     of the same names change in the scenario (-1 or 0: the scenario's own value)."""
     return [
         ParameterSpec("sea_state", -1, "sea state 0..6 of the scenario's environment "
@@ -114,6 +115,8 @@ def scenario_override_parameters() -> list[ParameterSpec]:
                       "controller does not know (0: the scenario's)", minimum=0.0),
         ParameterSpec("damping_scale", 0.0, "plant damping / nominal (0: the scenario's)",
                       minimum=0.0),
+        ParameterSpec("sensors", "", "sensor preset of the odometry (perfect, gnss, rtk; "
+                      "empty: the scenario's)", kind="str"),
     ]
 
 

@@ -5,10 +5,13 @@
       seed: 7                 # integer >= 0: the scenario seed (seeds.py)
       gamma: 1.0              # JONSWAP peak enhancement (1: Pierson-Moskowitz)
       direction_from_rad: 0.0 # where waves and wind come from (NED); the current flows downwind
+      loads: [waves, drift, wind]  # the loads on the hull to apply (default: all three)
 
 The Froude scale is the vessel's (``scale`` in its config file), so the sea is the vessel's
 sea. An absent section, or ``sea_state: null``, is calm: no environment is built and the
-plant is exactly the one without this section.
+plant is exactly the one without this section. ``loads`` chooses among the first-order wave
+force, the slow drift and the wind load (the current always acts, through the damping);
+what the vessel's file does not describe (windage, wave tables) is not applied either.
 """
 
 from __future__ import annotations
@@ -17,11 +20,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from mass_sim.environment.loads.hull_description import LOAD_KINDS
 from mass_sim.environment.realization import Environment, build_environment
 from mass_sim.environment.sea_state import LEVELS
 from mass_sim.validation import ConfigurationError, finite_float, require_keys
 
-KEYS = ("sea_state", "seed", "gamma", "direction_from_rad")
+KEYS = ("sea_state", "seed", "gamma", "direction_from_rad", "loads")
 
 
 @dataclass(frozen=True)
@@ -32,6 +36,7 @@ class EnvironmentSettings:
     seed: int = 0
     gamma: float = 1.0
     direction_from_rad: float = 0.0
+    loads: tuple[str, ...] = LOAD_KINDS
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, Any],
@@ -49,7 +54,11 @@ class EnvironmentSettings:
         gamma = finite_float(mapping.get("gamma", 1.0), f"{where}.gamma", minimum=1.0)
         direction = finite_float(mapping.get("direction_from_rad", 0.0),
                                  f"{where}.direction_from_rad")
-        return cls(level, seed, gamma, direction)
+        loads = mapping.get("loads", list(LOAD_KINDS))
+        if not isinstance(loads, list | tuple) or any(kind not in LOAD_KINDS for kind in loads):
+            raise ConfigurationError(f"parameter '{where}.loads' must be a list of "
+                                     f"{list(LOAD_KINDS)}, got {loads!r}")
+        return cls(level, seed, gamma, direction, tuple(dict.fromkeys(loads)))
 
     @property
     def is_calm(self) -> bool:
