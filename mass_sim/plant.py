@@ -14,9 +14,12 @@ its start) then :meth:`advance` (RK4 with them held; the current's process steps
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 from mass_sim.disturbance import Disturbance
+from mass_sim.environment.directions import going_to
 from mass_sim.environment.loads.hull_loads import HullLoads
 from mass_sim.environment.realization import Environment
 from mass_sim.integrator import State, rk4_step
@@ -24,6 +27,21 @@ from mass_sim.kinematics import Vec3, body_from_earth
 from mass_sim.model import ShipModel
 
 ZERO: Vec3 = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class SeaAtVessel:
+    """The sea a step's state meets, for logging: at the body origin, earth frame (NED).
+
+    ``wave_elevation_m`` (up positive), the air's and the water's velocity over ground
+    (north, east, 0) [m/s] (the direction they move TO), and the step's held load U_env
+    [N, N, N m].
+    """
+
+    wave_elevation_m: float
+    wind_velocity_ned: Vec3
+    current_velocity_ned: Vec3
+    load_earth: Vec3
 
 
 class Plant:
@@ -85,6 +103,16 @@ class Plant:
         self.load_earth = self.loads.force_earth(t_s + half, x + half * x_dot, y + half * y_dot,
                                                  psi + half * psi_dot, u, v)
         return self.load_earth
+
+    def sea_at_vessel(self, t_s: float, state: State) -> SeaAtVessel | None:
+        """What the prepared step's sea is at the vessel at ``t_s`` (None in calm water)."""
+        environment = self.environment
+        if environment is None:
+            return None
+        zeta, wind_speed = environment.at(t_s, state[0], state[1])
+        wind_to = going_to(environment.wind.direction_from_rad)
+        return SeaAtVessel(zeta, (wind_speed * math.cos(wind_to), wind_speed * math.sin(wind_to),
+                                  0.0), self.current_earth or ZERO, self.load_earth)
 
     def advance(self, t_s: float, state: State, u_earth: Sequence[float], dt_s: float) -> State:
         """The state at ``t_s + dt_s`` with ``u_earth`` and the prepared inputs held; then

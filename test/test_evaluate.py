@@ -47,7 +47,7 @@ HORIZON_EVERY_NS = 100_000_000
 SPACING_NS = 100_000_000
 HORIZON_POINTS = 32  # horizon 3 s / spacing 0.1 s + 2, as the reference node
 RUN_KEYS = {"law", "bounded", "diverged_at_s", "divergence_reason", "steps", "wall_s",
-            *METRIC_KEYS}
+            "measured_on", *METRIC_KEYS}
 
 ODOM, WRENCH, VECTOR3 = ("nav_msgs/msg/Odometry", "geometry_msgs/msg/WrenchStamped",
                          "geometry_msgs/msg/Vector3Stamped")

@@ -95,8 +95,8 @@ def test_every_override_has_a_command_line_flag_and_the_json_says_which_sea():
     result = subprocess.run(
         [sys.executable, "-m", "mass_control.simulate", "--law", "cst", "--duration", "11",
          "--sea-state", "2", "--seed", "5", "--inertia-scale", "1.3", "--damping-scale", "0.9",
-         "--sensors", "rtk", "--json"], cwd=REPO, env=child_env(), capture_output=True, text=True, timeout=120,
-        stdin=subprocess.DEVNULL, check=False)
+         "--sensors", "rtk", "--json"], cwd=REPO, env=child_env(), capture_output=True,
+        text=True, timeout=120, stdin=subprocess.DEVNULL, check=False)
     assert result.returncode == 0, result.stderr
     document = json.loads(result.stdout)
     assert document["sea_state"] == 2 and document["seed"] == 5

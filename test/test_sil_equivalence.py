@@ -126,3 +126,57 @@ def test_realtime_sil_metrics_are_on_the_run_time_axis_and_agree_with_offline(tm
         assert run["rms_error_after_10s"][axis] == pytest.approx(
             offline["rms_error_after_10s"][axis], rel=0.10, abs=1e-3)
         assert run["max_abs_u"][axis] == pytest.approx(offline["max_abs_u"][axis], rel=0.02)
+
+
+SEA_AND_SENSORS = REPO / "test" / "data" / "sea_rtk_late_lossy.yaml"
+
+
+def _noise_of_every_step(scenario, steps):
+    """The sensors' noise per step, independently of any run: the model fed the zero state
+    (x_m = 0 + w + b exactly, psi_m the heading noise, u_m the body noise)."""
+    sensor = scenario.make_sensor()
+    zero = (0.0,) * 6
+    noise = {}
+    for step in range(steps):
+        sample = sensor.measure(step, zero)
+        if sample is not None:
+            noise[step] = (sample.x, sample.y, sample.u, sample.v, sample.r)
+    return noise
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(900)
+def test_lockstep_in_a_sea_with_late_lossy_noisy_sensors_equals_simulate_noise_for_noise(
+        tmp_path):
+    """Sea state 4, RTK noise, 3 steps latency, 5 % dropouts: the SIL's bags hold the truth,
+    the evaluation uses it, its metrics equal the offline run's, and the published odometry
+    minus the truth of 3 steps earlier is the seeded noise of each step (nothing of the
+    sensors depends on the path)."""
+    result = sil("--laws", "cst,ast_tde", "--scenario", str(SEA_AND_SENSORS), "--duration", "5",
+                 "--out", str(tmp_path / "run"), "--json", timeout=600)
+    assert result.returncode == 0, result.stderr[-3000:]
+    runs = {run["law"]: run for run in json.loads(result.stdout)["runs"]}
+    scenario = load_scenario(str(SEA_AND_SENSORS))
+    for law in ("cst", "ast_tde"):
+        assert runs[law]["measured_on"] == "truth"
+        offline = run_summary(simulate_law(scenario, law, duration_s=5.0))
+        assert offline["disturbance_rms"]["x"] > 1.0  # the sea acts (calm: 0.5 N)
+        assert_metrics_equal(runs[law], offline, rel_all=1e-9, rel_chattering=1e-6)
+
+    from mass_control.bag.reader import BagReader
+    from mass_control.messages.convert import ns_from_time, odometry_sample
+    noise = _noise_of_every_step(scenario, 5000)
+    with BagReader(tmp_path / "run" / "ast_tde") as bag:
+        samples = {"odom": {}, "plant/ground_truth": {}}
+        for item in bag.messages([bag.find_topic(t).name for t in samples]):
+            stamp = ns_from_time(item.message.header.stamp)
+            samples[item.topic.lstrip("/")].setdefault(stamp // 1_000_000,
+                                                       odometry_sample(item.message))
+    odom, truth = samples["odom"], samples["plant/ground_truth"]
+    assert len(truth) == 5000
+    assert set(odom) == set(noise)  # the same steps lost (3 for latency, ~5 % dropped)
+    assert 0.03 * 5000 < 5000 - len(odom) < 0.07 * 5000
+    for step, (dx, dy, *_rest) in noise.items():
+        delayed = truth[step - 3]
+        assert odom[step].x - delayed.x == pytest.approx(dx, abs=1e-12)
+        assert odom[step].y - delayed.y == pytest.approx(dy, abs=1e-12)

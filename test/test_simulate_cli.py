@@ -11,7 +11,7 @@ from mass_control.analysis.series import RunSeries
 
 REPO = Path(__file__).resolve().parents[1]
 RUN_KEYS = {"law", "bounded", "diverged_at_s", "divergence_reason", "steps", "wall_s",
-            "effort_eq32", "effort_eq32_body", "mean_abs_u", "mean_abs_e",
+            "measured_on", "effort_eq32", "effort_eq32_body", "mean_abs_u", "mean_abs_e",
             "rms_error_after_10s", "max_abs_error_after_10s", "max_abs_u", "chattering"}
 
 

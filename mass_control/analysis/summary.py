@@ -2,7 +2,8 @@
 
 Schema (docs/metrics.md): ``{"preset", "duration_s", "dt_s", "sea_state", "seed",
 "runs": [run, ...]}`` (``sea_state`` null: calm; ``seed`` null: not known) with each
-run ``{"law", "bounded", "diverged_at_s", "divergence_reason", "steps", "wall_s", <metrics>}``.
+run ``{"law", "bounded", "diverged_at_s", "divergence_reason", "steps", "wall_s",
+"measured_on", <metrics>}`` (``measured_on``: ``truth`` or ``odom``, :class:`RunOutcome`).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ def run_summary(run: RunOutcome) -> dict:
         "divergence_reason": run.divergence_reason,
         "steps": run.steps,
         "wall_s": run.wall_s,
+        "measured_on": run.measured_on,
         **metrics,
     }
 

@@ -3,7 +3,12 @@
 How a bag becomes a run (docs/ros-interfaces.md, docs/nodes.md):
 
 - samples: the ``odom`` stamps that have a ``wrench`` with the same stamp, in stamp order
-  (a repeated stamp counts once, its first message);
+  (a repeated stamp counts once, its first message); when the bag holds
+  ``plant/ground_truth`` (a plant with noisy sensors publishes it), the tracking is
+  measured on the truth instead: every truth stamp, with the newest wrench stamped at or
+  before it (the command the plant held, as when the sensors lost that sample; zero before
+  the first answer, as during a sensor latency), and ``measured_on`` says which was used
+  (``truth`` or ``odom``);
 - time axis: t = 0 at the plant's first step (the ``first_step_stamp_ns`` of the plant's
   ``/diagnostics`` where recorded, else the first sample's stamp), in both modes, so that a
   realtime bag stamped with wall time gives the same metrics as a lockstep one;
@@ -42,11 +47,12 @@ from mass_sim.timing import NANOSECONDS
 ODOM, WRENCH, REFERENCE = "odom", "wrench", "reference"
 SLIDING, K1, K2, TDE = ("controller/sliding_surface", "controller/gains/k1",
                         "controller/gains/k2", "controller/tde_estimate")
-DISTURBANCE, DIAGNOSTICS = "plant/disturbance", "diagnostics"
+DISTURBANCE, DIAGNOSTICS, TRUTH = "plant/disturbance", "diagnostics", "plant/ground_truth"
 VECTOR3 = "geometry_msgs/msg/Vector3Stamped"
 WRENCH_TYPE = "geometry_msgs/msg/WrenchStamped"
 TOPIC_TYPES = {
     ODOM: "nav_msgs/msg/Odometry",
+    TRUTH: "nav_msgs/msg/Odometry",
     WRENCH: WRENCH_TYPE,
     REFERENCE: "trajectory_msgs/msg/MultiDOFJointTrajectory",
     SLIDING: VECTOR3, K1: VECTOR3, K2: VECTOR3, TDE: VECTOR3,
@@ -68,6 +74,7 @@ class BagRun(RunOutcome):
     bag: Path
     preset: str | None
     stamps_ns: np.ndarray
+    measured_on: str = "odom"
     notes: list[str] = field(default_factory=list)
 
     @property
@@ -159,6 +166,7 @@ class _Recorded:
     """The messages of one bag that the series needs, keyed by header stamp [ns]."""
 
     odometry: dict[int, tuple[object, int]] = field(default_factory=dict)  # (sample, log ns)
+    truth: dict[int, tuple[object, int]] = field(default_factory=dict)  # the same, true state
     wrenches: dict[int, tuple[float, float, float]] = field(default_factory=dict)
     debug: dict[str, dict[int, tuple[float, float, float]]] = field(
         default_factory=lambda: {SLIDING: {}, K1: {}, K2: {}, TDE: {}, DISTURBANCE: {}})
@@ -192,11 +200,12 @@ def _collect(path: Path, notes: list[str]) -> _Recorded:
                 recorded.horizons[horizon.first_ns] = horizon  # a later one replaces it
                 continue
             stamp_ns = ns_from_time(message.header.stamp)
-            if name == ODOM:
-                if stamp_ns in recorded.odometry:
-                    duplicates += 1
+            if name in (ODOM, TRUTH):
+                samples = recorded.odometry if name == ODOM else recorded.truth
+                if stamp_ns in samples:
+                    duplicates += name == ODOM
                     continue
-                recorded.odometry[stamp_ns] = (odometry_sample(message), item.log_time_ns)
+                samples[stamp_ns] = (odometry_sample(message), item.log_time_ns)
             elif name == WRENCH:
                 recorded.wrenches.setdefault(stamp_ns, _wrench(message))
             elif name == DISTURBANCE:
@@ -227,6 +236,10 @@ def read_bag_run(path: Path | str, preset: str | None = None) -> BagRun:
     if not matched:
         raise BagError(f"{path}: no odometry stamp has a wrench with the same stamp "
                        f"({len(odometry)} odometry, {len(wrenches)} wrench messages)")
+    measured_on = "odom"
+    if recorded.truth:
+        measured_on, odometry = "truth", recorded.truth
+        matched, wrenches = _held_wrenches(sorted(recorded.truth), wrenches)
     firsts = sorted(recorded.horizons)
     horizons = [recorded.horizons[first] for first in firsts]
     columns: dict[str, list] = {key: [] for key in ("stamp", "eta", "eta_dot", "eta_d",
@@ -279,9 +292,25 @@ def read_bag_run(path: Path | str, preset: str | None = None) -> BagRun:
     )
     log_times = [odometry[stamp][1] for stamp in columns["stamp"]]
     run = BagRun(bag=path, law=law, preset=preset, series=series, stamps_ns=stamps,
-                 wall_s=(max(log_times) - min(log_times)) / NANOSECONDS, notes=notes)
+                 wall_s=(max(log_times) - min(log_times)) / NANOSECONDS,
+                 measured_on=measured_on, notes=notes)
     _detect_divergence(run, _limits(preset), recorded.plant_divergence)
     return run
+
+
+def _held_wrenches(stamps: list[int], wrenches: dict[int, tuple[float, float, float]],
+                   ) -> tuple[list[int], dict[int, tuple[float, float, float]]]:
+    """``stamps`` (the truth's), each with the newest wrench stamped at or before it: the
+    command the plant held over that step (zero before the first)."""
+    answered = sorted(wrenches)
+    held: dict[int, tuple[float, float, float]] = {}
+    command, index = (0.0, 0.0, 0.0), 0
+    for stamp in stamps:
+        while index < len(answered) and answered[index] <= stamp:
+            command = wrenches[answered[index]]
+            index += 1
+        held[stamp] = command
+    return stamps, held
 
 
 def _limits(preset: str | None) -> DivergenceLimits:

@@ -1,13 +1,21 @@
 """``plant``: the simulated ship as a ROS 2 node (docs/nodes.md).
 
-Integrates at ``rate_hz`` and publishes ``odom`` (nav_msgs/Odometry) and
-``plant/disturbance`` (the true U_d, earth frame) every ``rate_hz / odometry_rate_hz`` steps
-(every step by default; e.g. 50 Hz odometry from a 1 kHz plant, like an INS), and
-``/diagnostics``; subscribes ``wrench`` (body frame, held between samples). Modes:
+Integrates at ``rate_hz`` and publishes ``odom`` (nav_msgs/Odometry: what the scenario's
+sensors measure; the true state with perfect sensors) and ``plant/disturbance`` (the true
+U_d, earth frame, the sea's load included) every ``rate_hz / odometry_rate_hz`` steps (every
+step by default; e.g. 50 Hz odometry from a 1 kHz plant, like an INS), and ``/diagnostics``;
+subscribes ``wrench`` (body frame, held between samples). With noisy sensors it also
+publishes the true state on ``plant/ground_truth`` (same type, frames and stamps; a sample the
+sensors lose is still published there). In a sea, at ``environment_rate_hz``: the sea at the
+vessel on ``environment/wrench`` (U_env, earth frame), ``environment/wind`` and
+``environment/current`` (the air's and water's velocity over ground, Vector3Stamped, earth
+frame [m/s]) and ``environment/wave_elevation`` (PointStamped: the free surface above the body
+origin, NED, z = -elevation). Modes:
 
 - ``lockstep``: publishes ``/clock`` and the odometry of a sampled step k, waits
   for the wrench stamped t_k (up to ``lockstep_timeout`` of wall time; then the step is
-  counted as a fault and the held command is applied), integrates, repeats. Same numbers as
+  counted as a fault and the held command is applied), integrates, repeats; a sample the
+  sensors lose is not waited for (the held command applies, as offline). Same numbers as
   ``simulate`` with the same sample schedule.
 - ``realtime``: a wall-clock loop at ``rate_hz`` with absolute deadlines; each step applies
   the latest valid wrench (zero-order hold, zero after ``wrench_timeout``).
@@ -33,7 +41,7 @@ import time
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import PointStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -43,6 +51,7 @@ from mass_control.messages.cdr import (
     StampedEncoder,
     decode_wrench,
     encode_clock,
+    encode_vector3,
     encode_wrench,
 )
 from mass_control.messages.diagnostics import ERROR, OK, WARN, diagnostic_array
@@ -59,6 +68,7 @@ from mass_control.ros.wait_loop import SubscriptionWaiter, take_raw
 from mass_control.scenario import load_scenario
 from mass_sim.command_hold import CommandHold
 from mass_sim.measurement import command_from_body_wrench, odometry_from_state
+from mass_sim.plant import SeaAtVessel
 from mass_sim.timing import NANOSECONDS, sleep_until
 from mass_sim.validation import ConfigurationError
 
@@ -95,6 +105,9 @@ def plant_parameters(default_rate_hz: float, initial_state: tuple[float, ...] = 
         ParameterSpec("wait_for_subscribers", 0, "before the first step, wait until this many "
                       "subscriptions are matched on odom (e.g. 2: controller and recorder), so "
                       "that no subscriber misses the start", kind="int", minimum=0),
+        ParameterSpec("environment_rate_hz", 50.0, "rate [Hz] of the environment/* topics "
+                      "in a sea (rounded to whole odometry samples; 0: every sample)",
+                      minimum=0.0),
         ParameterSpec("frame_id", "world_ned", "earth frame of odometry and disturbance",
                       kind="str"),
         ParameterSpec("child_frame_id", "base_link_frd", "body frame of the odometry twist",
@@ -135,18 +148,33 @@ class PlantNode(Node):
         self.dt_s = self.dt_ns / NANOSECONDS
         self.odometry_every = odometry_decimation(self.params)
         self.plant = scenario.build_plant()
+        self.sensor = loaded.make_sensor(self.dt_s)
+        self.environment_every = self._environment_decimation()
         self.state = self.params["initial_eta"] + self.params["initial_eta_dot"]
         self.hold = CommandHold(round(self.params["wrench_timeout"] * NANOSECONDS))
         self.inbox: list[bytes] = []
         self.counters = {"steps": 0, "samples": 0, "same_step": 0, "late": 0, "missed": 0,
-                         "lockstep_timeouts": 0, "bad_messages": 0}
+                         "lockstep_timeouts": 0, "bad_messages": 0, "sensor_lost": 0}
+        self.published = False  # whether this step's odometry was published
+        self._last_odometry: bytes | None = None
         self.lateness_ns: list[int] = []  # realtime: wake-up after each absolute deadline
         self.first_step_ns: int | None = None
         self.divergence: tuple[float, str] | None = None  # (t [s] of the run, reason)
         self._wall_started = time.monotonic()
         self._odometry = OdometryEncoder(self.params["frame_id"], self.params["child_frame_id"])
         self._disturbance = StampedEncoder(self.params["frame_id"], 6)
+        self._vector = StampedEncoder(self.params["frame_id"], 3)
         self.odom_publisher = self.create_publisher(Odometry, "odom", CONTROL_QOS)
+        self.truth_publisher = (None if self.sensor is None else
+                                self.create_publisher(Odometry, "plant/ground_truth",
+                                                      CONTROL_QOS))
+        self.environment_publishers = (None if self.plant.environment is None else {
+            "wrench": self.create_publisher(WrenchStamped, "environment/wrench", CONTROL_QOS),
+            "wind": self.create_publisher(Vector3Stamped, "environment/wind", CONTROL_QOS),
+            "current": self.create_publisher(Vector3Stamped, "environment/current",
+                                             CONTROL_QOS),
+            "wave": self.create_publisher(PointStamped, "environment/wave_elevation",
+                                          CONTROL_QOS)})
         self.disturbance_publisher = self.create_publisher(WrenchStamped, "plant/disturbance",
                                                            CONTROL_QOS)
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
@@ -164,10 +192,23 @@ class PlantNode(Node):
         """Whether step ``step`` publishes odometry."""
         return step % self.odometry_every == 0
 
+    def _environment_decimation(self) -> int:
+        """Integration steps between two publications of the environment topics."""
+        rate_hz = self.params["environment_rate_hz"]
+        samples_per_second = self.params["rate_hz"] / self.odometry_every
+        every_sample = max(1, round(samples_per_second / rate_hz)) if rate_hz > 0.0 else 1
+        return every_sample * self.odometry_every
+
     def publish_sample(self, step: int, stamp_ns: int) -> bool:
-        """At the sampled steps: /clock (lockstep), odometry and disturbance; False (and the
-        divergence reported) when the state has left the scenario's bounds."""
+        """Prepare the step (the sea's held inputs); at the sampled steps publish /clock
+        (lockstep), odometry, truth and disturbance (``published``: whether the odometry
+        was); False (and the divergence reported) when the state has left the scenario's
+        bounds."""
+        self.published = False
+        self.plant.prepare_step(step * self.dt_s, self.state, self.dt_s)
         if not self.is_sampled(step):
+            if self.sensor is not None:
+                self.sensor.record(step, self.state)
             return True
         if self.first_step_ns is None:
             self.first_step_ns = stamp_ns
@@ -185,12 +226,33 @@ class PlantNode(Node):
     def _publish_state(self, step: int, stamp_ns: int) -> None:
         if self.clock_publisher is not None:
             self.clock_publisher.publish(encode_clock(stamp_ns))
-        self.odom_publisher.publish(self._odometry.encode(stamp_ns,
-                                                          odometry_from_state(self.state)))
-        state = self.state
-        disturbance = self.plant.disturbance.force_earth(step * self.dt_s, state[2], state[3:])
-        self.disturbance_publisher.publish(encode_wrench(self._disturbance, stamp_ns,
-                                                         disturbance))
+        state, t_s = self.state, step * self.dt_s
+        truth = odometry_from_state(state)
+        if self.sensor is None:
+            measured = truth
+        else:
+            self.truth_publisher.publish(self._odometry.encode(stamp_ns, truth))
+            measured = self.sensor.measure(step, state)
+        if measured is None:
+            self.counters["sensor_lost"] += 1
+        else:
+            self._last_odometry = self._odometry.encode(stamp_ns, measured)
+            self.odom_publisher.publish(self._last_odometry)
+            self.published = True
+        self.disturbance_publisher.publish(encode_wrench(
+            self._disturbance, stamp_ns, self.plant.disturbance_earth(t_s, state)))
+        if self.environment_publishers is not None and step % self.environment_every == 0:
+            self._publish_sea(stamp_ns, self.plant.sea_at_vessel(t_s, state))
+
+    def _publish_sea(self, stamp_ns: int, sea: SeaAtVessel) -> None:
+        publishers, vector = self.environment_publishers, self._vector
+        publishers["wrench"].publish(encode_wrench(self._disturbance, stamp_ns,
+                                                   sea.load_earth))
+        publishers["wind"].publish(encode_vector3(vector, stamp_ns, sea.wind_velocity_ned))
+        publishers["current"].publish(encode_vector3(vector, stamp_ns,
+                                                     sea.current_velocity_ned))
+        publishers["wave"].publish(encode_vector3(vector, stamp_ns, (
+            self.state[0], self.state[1], -sea.wave_elevation_m)))
 
     def take_wrenches(self, now_ns: int) -> None:
         """Move every waiting wrench into the hold (newest last); count malformed ones."""
@@ -207,12 +269,12 @@ class PlantNode(Node):
     def integrate(self, step: int, stamp_ns: int) -> None:
         """Advance the state by one step with the held command (body wrench -> earth)."""
         tau = self.hold.command(stamp_ns)
-        if self.is_sampled(step):
+        if self.published:
             self.counters["samples"] += 1
             if self.hold.stamp_ns == stamp_ns:
                 self.counters["same_step"] += 1
         u_earth = command_from_body_wrench(self.state[2], tau)
-        self.state = self.plant.step(step * self.dt_s, self.state, u_earth, self.dt_s)
+        self.state = self.plant.advance(step * self.dt_s, self.state, u_earth, self.dt_s)
         self.counters["steps"] += 1
 
     def wait_for_wrench(self, stamp_ns: int, timeout_s: float) -> bool:
@@ -259,14 +321,16 @@ class PlantNode(Node):
         steps = self.last_step()
         report_every = max(1, round(1.0 / self.dt_s))
         step = 0
+        answered = False  # whether the controller has answered a first sample
         while self.context.ok() and (steps is None or step < steps):
             stamp_ns = step * self.dt_ns
             if not self.publish_sample(step, stamp_ns):
                 break
-            if step == 0:
-                if not self._wait_for_first_wrench():
+            if not answered:
+                if self.published and not self._wait_for_first_wrench(stamp_ns):
                     return 0 if not self.context.ok() else 1
-            elif self.is_sampled(step) and not self.wait_for_wrench(
+                answered = self.published
+            elif self.published and not self.wait_for_wrench(
                     stamp_ns, self.params["lockstep_timeout"]):
                 if not self.context.ok():
                     break
@@ -280,17 +344,20 @@ class PlantNode(Node):
         self.report(step * self.dt_ns)
         return 0
 
-    def _wait_for_first_wrench(self) -> bool:
-        """Re-publish the first sample until the controller answers it (discovery, activation)."""
+    def _wait_for_first_wrench(self, stamp_ns: int) -> bool:
+        """Re-publish the first sample (stamped ``stamp_ns``) until the controller answers it
+        (discovery, activation)."""
         give_up = time.monotonic() + self.params["startup_timeout"]
-        while not self.wait_for_wrench(0, 0.2):
+        while not self.wait_for_wrench(stamp_ns, 0.2):
             if not self.context.ok():
                 return False
             if time.monotonic() > give_up:
                 self.get_logger().error(f"lockstep: no wrench answered the first odometry within "
                                         f"{self.params['startup_timeout']} s; exiting")
                 return False
-            self.publish_sample(0, 0)
+            if self.clock_publisher is not None:
+                self.clock_publisher.publish(encode_clock(stamp_ns))
+            self.odom_publisher.publish(self._last_odometry)
             self.executor_for_services.spin_once(timeout_sec=0.0)
         return True
 
