@@ -55,6 +55,15 @@ def chattering_index(t_s: np.ndarray, u: np.ndarray) -> np.ndarray:
     return (np.abs(np.diff(u, axis=0)) / np.diff(t_s)[:, None]).mean(axis=0)
 
 
+def saturated_share(series: RunSeries, max_abs: Sequence[float]) -> float:
+    """The share of samples whose body wrench tau = J^T U sits at a limit of ``max_abs``
+    [N, N, N m] on some axis (within 1e-9 relative): how often a limit shaped the command."""
+    if not len(series):
+        return 0.0
+    tau = np.abs(series.to_body(series.u_earth))
+    return float(np.mean(np.any(tau >= np.asarray(max_abs) * (1.0 - 1e-9), axis=1)))
+
+
 def overshoot(e: np.ndarray) -> np.ndarray:
     """Per axis: the largest excursion of e beyond zero against the initial error's sign.
 

@@ -96,16 +96,19 @@ class StTdeParameters(FixedGainParameters):
     law: ClassVar[str] = "st_tde"
     Mbar: Vector
     mbar_scaling: str
+    tde_filter_hz: float
+    state_filter_hz: float
 
     @classmethod
     def optional_defaults(cls) -> dict[str, Any]:
         """Mbar follows the sample interval unless told otherwise (laws/tde.py)."""
-        return {**super().optional_defaults(), "mbar_scaling": "interval"}
+        return {**super().optional_defaults(), **TDE_DEFAULTS}
 
     @classmethod
     def validate(cls, name: str, mapping: Mapping[str, Any], law: str) -> Any:
         """Mbar must be > 0 on every axis."""
-        return _validate_tde(name, mapping, law) or super().validate(name, mapping, law)
+        tde = _validate_tde(name, mapping, law)
+        return super().validate(name, mapping, law) if tde is None else tde
 
 
 @dataclass(frozen=True)
@@ -115,6 +118,8 @@ class AstTdeParameters(LawParameters):
     law: ClassVar[str] = "ast_tde"
     Mbar: Vector
     mbar_scaling: str
+    tde_filter_hz: float
+    state_filter_hz: float
     phi: Vector
     theta: Vector
     eps: Vector
@@ -127,8 +132,7 @@ class AstTdeParameters(LawParameters):
     @classmethod
     def optional_defaults(cls) -> dict[str, Any]:
         """Shtessel et al. (2010) defaults from docs/model-and-laws.md."""
-        return {**super().optional_defaults(), "adaptation": "shtessel",
-                "mbar_scaling": "interval",
+        return {**super().optional_defaults(), **TDE_DEFAULTS, "adaptation": "shtessel",
                 "mu": [0.5] * 3, "k1_min": [0.01] * 3, "eta_m": [0.1] * 3,
                 "k1_initial": [0.0] * 3}
 
@@ -147,11 +151,20 @@ class AstTdeParameters(LawParameters):
         return super().validate(name, mapping, law)
 
 
+# The TDE's options against sensor noise (laws/tde.py, docs/sensors.md), off by default:
+# tde_filter_hz: first-order low-pass on the estimate P~; state_filter_hz: velocity and
+# acceleration from an alpha-beta-gamma filter on the measured pose (its pole frequency).
+TDE_DEFAULTS = {"mbar_scaling": "interval", "tde_filter_hz": 0.0, "state_filter_hz": 0.0}
+
+
 def _validate_tde(name: str, mapping: Mapping[str, Any], law: str) -> Any:
-    """The TDE fields (Mbar > 0 per axis, mbar_scaling), or None for any other field."""
+    """The TDE fields (Mbar > 0 per axis, mbar_scaling, the filters' frequencies >= 0 [Hz],
+    0: off), or None for any other field."""
     if name == "Mbar":
         return _vector(mapping, name, law, strictly_positive=True)
     if name == "mbar_scaling":
         return one_of(mapping[name], f"{law}.mbar_scaling", MBAR_SCALINGS)
+    if name in ("tde_filter_hz", "state_filter_hz"):
+        return finite_float(mapping[name], f"{law}.{name}", minimum=0.0)
     return None
 
