@@ -12,6 +12,7 @@ mean |e|; it is held to 1e-4 and 1e-8 there, the TDE laws to 1e-9 (they agree to
 """
 
 import json
+import math
 import subprocess
 import sys
 
@@ -173,6 +174,7 @@ def test_lockstep_in_a_sea_with_late_lossy_noisy_sensors_equals_simulate_noise_f
             samples[item.topic.lstrip("/")].setdefault(stamp // 1_000_000,
                                                        odometry_sample(item.message))
     odom, truth = samples["odom"], samples["plant/ground_truth"]
+    _assert_the_bag_holds_the_sea(tmp_path / "run" / "ast_tde", scenario)
     assert len(truth) == 5000
     assert set(odom) == set(noise)  # the same steps lost (3 for latency, ~5 % dropped)
     assert 0.03 * 5000 < 5000 - len(odom) < 0.07 * 5000
@@ -180,3 +182,41 @@ def test_lockstep_in_a_sea_with_late_lossy_noisy_sensors_equals_simulate_noise_f
         delayed = truth[step - 3]
         assert odom[step].x - delayed.x == pytest.approx(dx, abs=1e-12)
         assert odom[step].y - delayed.y == pytest.approx(dy, abs=1e-12)
+
+
+def _assert_the_bag_holds_the_sea(bag_path, scenario):
+    """The environment topics at 50 Hz; environment/wrench + Eq. 29 at the recorded truth is
+    plant/disturbance; wind and current flow downwind (waves and wind from the north, so to
+    the south: north component < 0), at the sea state's scaled means."""
+    from mass_control.bag.reader import BagReader
+    from mass_control.messages.convert import ns_from_time, odometry_sample
+    from mass_sim.environment.sea_state import sea_state
+    from mass_sim.measurement import measurement_from_odometry
+    topics = {"environment/wrench": {}, "environment/wind": {}, "environment/current": {},
+              "environment/wave_elevation": {}, "plant/disturbance": {},
+              "plant/ground_truth": {}}
+    with BagReader(bag_path) as bag:
+        assert bag.find_topic("environment/wave_elevation").msgtype == \
+            "geometry_msgs/msg/PointStamped"
+        for item in bag.messages([bag.find_topic(t).name for t in topics]):
+            stamp = ns_from_time(item.message.header.stamp)
+            topics[item.topic.lstrip("/")].setdefault(stamp, item.message)
+    assert len(topics["environment/wrench"]) == pytest.approx(5 * 50, abs=2)
+    disturbance = scenario.plant.build_plant().disturbance
+    for stamp, message in topics["environment/wrench"].items():
+        eta, eta_dot = measurement_from_odometry(
+            odometry_sample(topics["plant/ground_truth"][stamp]), None)
+        eq29 = disturbance.force_earth(stamp / 1e9, eta[2], eta_dot)
+        total = topics["plant/disturbance"][stamp].wrench
+        assert message.wrench.force.x + eq29[0] == pytest.approx(total.force.x, abs=1e-9)
+        assert message.wrench.torque.z + eq29[2] == pytest.approx(total.torque.z, abs=1e-9)
+    state = sea_state(4)
+    scale = math.sqrt(scenario.plant.vessel.scale)
+    wind = np.array([[m.vector.x, m.vector.y] for m in topics["environment/wind"].values()])
+    current = np.array([[m.vector.x, m.vector.y]
+                        for m in topics["environment/current"].values()])
+    assert np.all(wind[:, 0] < 0.0) and np.all(current[:, 0] < 0.0)
+    assert np.mean(np.hypot(*current.T)) == pytest.approx(state.current_speed_mps / scale,
+                                                          rel=0.5)
+    elevation = [m.point.z for m in topics["environment/wave_elevation"].values()]
+    assert 0.0 < np.std(elevation) < state.hs_m / scenario.plant.vessel.scale
