@@ -6,7 +6,8 @@
 #                   including 5 = no tests, fails it)
 #   make demo       the main job: SIL of the three laws, recorded + evaluated into runs/demo/
 #   make reproduce  regenerate docs/reproduction.md
-#   make bench      closed-loop step benchmark
+#   make bench      closed-loop step benchmarks: the calm loop, what the sea and the sensors
+#                   add per component, the hull loads and the sensor model per call
 #   make clean      remove .build/ (keeps the venv); make distclean removes .venv/ too
 
 SHELL := bash
@@ -77,6 +78,9 @@ reproduce: setup
 
 bench: setup
 	cd $(ROOT) && $(PY) -m bench.closed_loop_step
+	cd $(ROOT) && $(PY) -m bench.sea_loop_cost
+	cd $(ROOT) && $(PY) -m bench.environment_loads
+	cd $(ROOT) && $(PY) -m bench.sensor_step
 
 clean:
 	rm -rf $(BUILD_DIR)

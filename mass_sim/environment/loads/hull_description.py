@@ -63,12 +63,16 @@ class HullDescription:
                    **_tables(sub_mapping(mapping, "wave_tables", where), directory,
                              f"{where}.wave_tables"))
 
-    def loads(self, environment: Environment, kinds: tuple[str, ...] = LOAD_KINDS) -> HullLoads:
-        """The loads of ``kinds`` (a subset of :data:`LOAD_KINDS`) in ``environment``."""
-        return HullLoads.from_environment(
-            environment, self.force_rao if "waves" in kinds else None,
-            self.drift if "drift" in kinds else None,
-            self.windage if "wind" in kinds else None)
+    def loads(self, environment: Environment,
+              kinds: tuple[str, ...] = LOAD_KINDS) -> HullLoads | None:
+        """The loads of ``kinds`` (a subset of :data:`LOAD_KINDS`) in ``environment``; None
+        when none of them is both chosen and described (nothing to evaluate per step)."""
+        parts = (self.force_rao if "waves" in kinds else None,
+                 self.drift if "drift" in kinds else None,
+                 self.windage if "wind" in kinds else None)
+        if all(part is None for part in parts):
+            return None
+        return HullLoads.from_environment(environment, *parts)
 
 
 def _windage(section: Mapping[str, Any], where: str) -> Windage | None:

@@ -1,0 +1,81 @@
+"""What the sea and the sensors add per step to the offline closed loop, per component.
+
+    python -m bench.sea_loop_cost [--steps 5000] [--repeats 5] [--law ast_tde]
+
+``simulate_law`` of the ``paper`` scenario (logging, divergence checks, everything), calm
+with perfect sensors, then sea state 4 with one more part switched on per row: the current
+alone (``environment.loads: []``), the first-order waves, the slow drift, the wind, and then
+the ``gnss`` and the ``rtk`` sensor model. CPU time of the process per step, the minimum
+over the repeats, the rows run in turn in every repeat (so all meet the same load from other
+work); the building of the plant (tables, heading grid) is outside the timing. The last
+column is the excess over calm against the 10 us budget of issue 10.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import time
+
+from mass_control.offline.closed_loop import run_closed_loop
+from mass_control.scenario import Scenario, load_scenario
+
+BUDGET_US = 10.0
+ROWS = [
+    ("calm, perfect sensors", {}, None),
+    ("sea 4: current only", {"sea_state": 4}, []),
+    ("+ first-order waves", {"sea_state": 4}, ["waves"]),
+    ("+ slow drift", {"sea_state": 4}, ["waves", "drift"]),
+    ("+ wind (the whole sea)", {"sea_state": 4}, ["waves", "drift", "wind"]),
+    ("+ gnss sensors", {"sea_state": 4, "sensors": "gnss"}, ["waves", "drift", "wind"]),
+    ("the whole sea + rtk sensors", {"sea_state": 4, "sensors": "rtk"},
+     ["waves", "drift", "wind"]),
+]
+
+
+def _scenario(overrides: dict, loads: list[str] | None) -> Scenario:
+    scenario = load_scenario("paper", overrides)
+    if loads is None:
+        return scenario
+    environment = scenario.plant.environment.__class__(
+        **{**scenario.plant.environment.__dict__, "loads": tuple(loads)})
+    plant = scenario.plant.__class__(**{**scenario.plant.__dict__, "environment": environment})
+    return scenario.__class__(**{**scenario.__dict__, "plant": plant})
+
+
+def _cpu_us_per_step(scenario: Scenario, law: str, steps: int) -> float:
+    plant, sensor = scenario.plant.build_plant(), scenario.make_sensor()
+    controller = scenario.make_law(law)
+    started = time.process_time()
+    run_closed_loop(plant, controller, scenario.trajectory, scenario.plant.initial_state,
+                    steps * scenario.plant.dt_s, scenario.plant.dt_s, scenario.limits,
+                    scenario.command_limits, sensor=sensor)
+    return (time.process_time() - started) / steps * 1e6
+
+
+def main() -> None:
+    """Print the table."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=5_000)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--law", default="ast_tde")
+    args = parser.parse_args()
+    scenarios = [(name, _scenario(overrides, loads)) for name, overrides, loads in ROWS]
+    best = [math.inf] * len(scenarios)
+    for _ in range(args.repeats):
+        for index, (_, scenario) in enumerate(scenarios):
+            best[index] = min(best[index], _cpu_us_per_step(scenario, args.law, args.steps))
+    print(f"python {platform.python_version()}, {os.cpu_count()} cores, load average "
+          f"{os.getloadavg()[0]:.2f}; {args.law}, {args.steps} steps, CPU time, min of "
+          f"{args.repeats}")
+    print("| loop | us per step | over calm | over calm / 10 us budget |")
+    print("| --- | --- | --- | --- |")
+    for (name, _), us in zip(scenarios, best, strict=True):
+        extra = us - best[0]
+        print(f"| {name} | {us:.2f} | {extra:+.2f} | {extra / BUDGET_US:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
