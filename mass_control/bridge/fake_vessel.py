@@ -5,7 +5,9 @@ The scenario's plant is integrated with RK4 at its dt on absolute monotonic dead
 the latest valid COMMAND's body wrench (zero-order hold, zero after ``--command-timeout``,
 re-rotated into the earth frame at every step). A STATE goes out every 1/``--state-rate``,
 stamped with the vessel's monotonic clock at the sample; a HEARTBEAT every
-``--heartbeat-period``. :class:`FakeVessel` is the simulation core, without socket or clock.
+``--heartbeat-period``. The link is signed (protocol v2) with the keys of ``--key-file``, or
+unsigned (v1) with ``--allow-unauthenticated``, one of which must be given.
+:class:`FakeVessel` is the simulation core, without socket or clock.
 """
 
 from __future__ import annotations
@@ -23,13 +25,13 @@ from pathlib import Path
 
 import numpy as np
 
+from mass_control.bridge.keys import UNAUTHENTICATED_WARNING, link_keys
 from mass_control.bridge.protocol import (
     FLAG_ENU_FLU,
     Command,
     Datagram,
     Kind,
     State,
-    encode_state,
     swap_command_frames,
     swap_state_frames,
 )
@@ -145,8 +147,9 @@ def run_realtime(vessel: FakeVessel, link: UdpLink, sender: FaultyStateSender,
                  settings: LoopSettings, stopping: Callable[[], bool],
                  log: SampleLog) -> dict[str, int]:
     """Step, send, sleep to the next deadline, take commands; returns the loop's counters."""
-    counters = {"late_steps": 0, "heartbeats_sent": 0, "commands_accepted": 0,
-                "heartbeats_received": 0, "frame_mismatch": 0, "unexpected_kind": 0}
+    counters = {"late_steps": 0, "heartbeats_sent": 0, "commands_received": 0,
+                "commands_accepted": 0, "heartbeats_received": 0, "frame_mismatch": 0,
+                "unexpected_kind": 0}
     flags = FLAG_ENU_FLU if settings.enu_flu else 0
     start_ns = time.monotonic_ns()
     while not stopping() and (settings.steps is None or vessel.steps < settings.steps):
@@ -155,7 +158,7 @@ def run_realtime(vessel: FakeVessel, link: UdpLink, sender: FaultyStateSender,
         if sampled:
             state = vessel.sample()
             payload = swap_state_frames(state) if settings.enu_flu else state
-            sender.send(encode_state(link.next_sequence(), stamp_ns, payload, flags))
+            sender.send(link.encode_state(stamp_ns, payload, flags))
         if link.heartbeat_due(stamp_ns, settings.heartbeat_period_ns):
             link.send_heartbeat(stamp_ns, flags)
             counters["heartbeats_sent"] += 1
@@ -173,13 +176,20 @@ def run_realtime(vessel: FakeVessel, link: UdpLink, sender: FaultyStateSender,
 
 def _take(vessel: FakeVessel, datagram: Datagram, enu_flu: bool,
           counters: dict[str, int]) -> None:
-    """Hand a COMMAND in the vessel's frames to the hold; count everything else."""
+    """Hand a COMMAND in the vessel's frames to the hold; count everything else.
+
+    ``commands_received``: every COMMAND the link accepted; ``commands_accepted``: those
+    applied (handed to the hold), i.e. less the ``frame_mismatch`` ones.
+    """
     payload = datagram.payload
     if datagram.kind == Kind.HEARTBEAT:
         counters["heartbeats_received"] += 1
-    elif not isinstance(payload, Command):
+        return
+    if not isinstance(payload, Command):
         counters["unexpected_kind"] += 1
-    elif bool(datagram.flags & FLAG_ENU_FLU) != enu_flu:
+        return
+    counters["commands_received"] += 1
+    if bool(datagram.flags & FLAG_ENU_FLU) != enu_flu:
         counters["frame_mismatch"] += 1
     else:
         command = swap_command_frames(payload) if enu_flu else payload
@@ -227,6 +237,12 @@ def build_parser() -> argparse.ArgumentParser:
                              "says which); default 127.0.0.1:0")
     parser.add_argument("--bridge", type=_address, required=True, metavar="HOST:PORT",
                         help="where STATE and HEARTBEAT go; COMMANDs from elsewhere are dropped")
+    parser.add_argument("--key-file", default="", metavar="PATH",
+                        help="sign and authenticate the link (protocol v2) with these keys "
+                             "(lines 'KEY_ID HEX64', mode 0600; python -m "
+                             "mass_control.bridge.keys new PATH makes one)")
+    parser.add_argument("--allow-unauthenticated", action="store_true",
+                        help="run without a key: unsigned protocol v1, with a warning")
     parser.add_argument("--scenario", default="paper",
                         help="scenario preset or YAML path (its plant section); default paper")
     parser.add_argument("--state-rate", type=_POSITIVE, default=100.0,
@@ -251,7 +267,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--log", type=Path, default=None, metavar="PATH.npz",
                         help="write t_s, eta, eta_dot, tau_body (NED/FRD) of every STATE sample")
     parser.add_argument("--summary", action="store_true",
-                        help="print one JSON line of counters at exit")
+                        help="print one JSON line of counters at exit (datagrams and "
+                             "commands received, applied, rejected by reason)")
     return parser
 
 
@@ -269,7 +286,7 @@ def steps_per_state(dt_ns: int, rate_hz: float) -> int:
 
 
 class _StopFlag:
-    """Set by SIGINT/SIGTERM; the loop polls it once a step."""
+    """Set by SIGINT/SIGTERM (any number of them); the loop polls it once a step."""
 
     def __init__(self) -> None:
         self.raised = False
@@ -282,8 +299,20 @@ class _StopFlag:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point; returns the exit code (2 for a bad option, 1 if the socket cannot bind)."""
-    parser = build_parser()
+    """Entry point; returns the exit code (2 for a bad option or key file, 1 if the socket
+    cannot bind, 0 after the duration or a signal)."""
+    stop = _StopFlag()
+    previous = {signum: signal.signal(signum, stop.handle)
+                for signum in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        return _run(build_parser(), argv, stop)
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+def _run(parser: argparse.ArgumentParser, argv: list[str] | None, stop: _StopFlag) -> int:
+    """Everything of :func:`main` once the stop flag holds SIGINT and SIGTERM."""
     args = parser.parse_args(argv)
     if args.bridge[1] == 0:
         parser.error("--bridge needs a port in 1..65535")
@@ -304,7 +333,16 @@ def main(argv: list[str] | None = None) -> int:
         heartbeat_period_ns=round(args.heartbeat_period * NANOSECONDS),
         enu_flu=args.frames == "enu")
     try:
-        link = UdpLink(args.bind, args.bridge, timeout_ns=round(args.link_timeout * NANOSECONDS))
+        keys = link_keys(args.key_file, args.allow_unauthenticated, key_file_name="--key-file",
+                         allow_name="--allow-unauthenticated")
+    except ConfigurationError as error:
+        print(f"{PROG}: error: {error}", file=sys.stderr)
+        return 2
+    if keys is None:
+        print(f"{PROG}: warning: {UNAUTHENTICATED_WARNING}", file=sys.stderr, flush=True)
+    try:
+        link = UdpLink(args.bind, args.bridge, keys=keys,
+                       timeout_ns=round(args.link_timeout * NANOSECONDS))
     except OSError as error:
         print(f"{PROG}: error: cannot open the link (--bind {args.bind[0]}:{args.bind[1]}, "
               f"--bridge {args.bridge[0]}:{args.bridge[1]}): {error}", file=sys.stderr)
@@ -313,20 +351,17 @@ def main(argv: list[str] | None = None) -> int:
         host, port = link.address
         print(f"{PROG}: listening on {host}:{port}", flush=True)
         sender = FaultyStateSender(link, args.drop, args.reorder, random.Random(args.seed))
-        stop, log = _StopFlag(), SampleLog()
-        previous = {signum: signal.signal(signum, stop.handle)
-                    for signum in (signal.SIGINT, signal.SIGTERM)}
-        try:
-            counters = run_realtime(vessel, link, sender, settings, stop, log)
-        finally:
-            for signum, handler in previous.items():
-                signal.signal(signum, handler)
+        log = SampleLog()
+        counters = run_realtime(vessel, link, sender, settings, stop, log)
         if args.log is not None:
             log.write(args.log)
         if args.summary:
             print(json.dumps({"steps": vessel.steps, **counters, **sender.counters,
                               "command_timeouts": vessel.hold.timeouts,
-                              "link": link.counters}), flush=True)
+                              "protocol": 1 if keys is None else 2,
+                              "key_ids": [] if keys is None else keys.key_ids,
+                              "datagrams_received": link.counters["received"],
+                              "rejected": link.rejected(), "link": link.counters}), flush=True)
     return 0
 
 

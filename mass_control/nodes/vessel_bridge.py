@@ -6,9 +6,12 @@ STATE datagrams from the vessel become ``odom`` (nav_msgs/Odometry in ``world_ne
 they answer. HEARTBEATs go out every ``heartbeat_period``; the link is down after
 ``link_timeout`` without a valid datagram (no odometry then, so the controller's
 ``odom_timeout`` zeroes its command, and the vessel's own timeout zeroes what it applies).
-Malformed, truncated, oversized, replayed or foreign datagrams are counted and dropped in
-:class:`UdpLink`; non-finite or wrongly framed wrenches never leave. Everything is on
-``/diagnostics``, link transitions at once. Listens on loopback unless told otherwise.
+The link is signed and authenticated (protocol v2) with the keys of ``key_file``; without
+one the node refuses to start unless ``allow_unauthenticated`` is true (protocol v1, with a
+warning at every start). Malformed, unsigned, forged, replayed or foreign datagrams are
+counted by reason and dropped in :class:`UdpLink`; non-finite or wrongly framed wrenches
+never leave. Everything is on ``/diagnostics``, link transitions at once. Listens on
+loopback unless told otherwise.
 """
 
 from __future__ import annotations
@@ -21,7 +24,9 @@ from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 
+from mass_control.bridge.keys import UNAUTHENTICATED_WARNING, link_keys
 from mass_control.bridge.protocol import Kind, State
+from mass_control.bridge.signing import KeyRing
 from mass_control.bridge.translation import (
     VESSEL_FRAMES,
     FrameMismatchError,
@@ -59,6 +64,10 @@ BRIDGE_PARAMETERS = [
     ParameterSpec("frame_id", "world_ned", "earth frame of the published odometry", kind="str"),
     ParameterSpec("child_frame_id", "base_link_frd", "body frame of odometry and wrench",
                   kind="str"),
+    ParameterSpec("key_file", "", "key file of the signed link (protocol v2; lines 'KEY_ID "
+                  "HEX64', mode 0600)", kind="str"),
+    ParameterSpec("allow_unauthenticated", False, "run without a key: unsigned protocol v1, "
+                  "with a warning", kind="bool"),
 ]
 
 
@@ -72,9 +81,10 @@ class VesselBridgeNode(Node):
             raise ConfigurationError("parameter 'vessel_bridge.link_timeout' must be at least "
                                      f"twice heartbeat_period ({p['heartbeat_period']:g} s), "
                                      f"got {p['link_timeout']:g}")
+        keys = self._keys()
         peer = None if p["vessel_port"] == 0 else (p["vessel_address"], p["vessel_port"])
         try:
-            self.link = UdpLink((p["bind_address"], p["bind_port"]), peer,
+            self.link = UdpLink((p["bind_address"], p["bind_port"]), peer, keys=keys,
                                 timeout_ns=round(p["link_timeout"] * NANOSECONDS))
         except OSError as error:
             raise ConfigurationError(f"vessel_bridge: cannot listen on {p['bind_address']}:"
@@ -94,7 +104,28 @@ class VesselBridgeNode(Node):
             WrenchStamped, "wrench", self.on_wrench, CONTROL_QOS, raw=True)
         self.create_timer(1.0, self.report)
         self.get_logger().info(f"listening on {self.link.address[0]}:{self.link.address[1]}, "
-                               f"vessel {peer or 'learned from its first datagram'}")
+                               f"vessel {peer or 'learned from its first datagram'}, "
+                               f"{self._protocol()}")
+
+    def _keys(self) -> KeyRing | None:
+        """The link's keys, or None (warned) if allowed; a fatal log and ConfigurationError
+        (exit 2) for no key without permission or a bad key file."""
+        try:
+            keys = link_keys(self.params["key_file"], self.params["allow_unauthenticated"],
+                             key_file_name="parameter 'key_file'",
+                             allow_name="'allow_unauthenticated:=true'")
+        except ConfigurationError as error:
+            self.get_logger().fatal(str(error))
+            raise
+        if keys is None:
+            self.get_logger().warning(UNAUTHENTICATED_WARNING)
+        return keys
+
+    def _protocol(self) -> str:
+        """'protocol v2, key ids [..]' or 'protocol v1 (unauthenticated)'."""
+        keys = self.link.keys
+        return "protocol v1 (unauthenticated)" if keys is None else \
+            f"protocol v2, key ids {keys.key_ids} (signing with {keys.signing.key_id})"
 
     # --- vessel -> ROS -----------------------------------------------------------------
 
@@ -152,7 +183,8 @@ class VesselBridgeNode(Node):
         """/diagnostics: link state, clock offset, every counter (ours and the link's)."""
         level, message = (OK, "link up") if self.link_up else (
             ERROR, f"link down: no valid datagram for {self.params['link_timeout']:g} s")
-        values = {"vessel_frames": self.params["vessel_frames"], "link_up": self.link_up,
+        values = {"vessel_frames": self.params["vessel_frames"], "protocol": self._protocol(),
+                  "link_up": self.link_up,
                   "peer": self.link.peer, "clock_offset_ns": self.clock.offset_ns,
                   **self.counters, **{f"link_{key}": value
                                       for key, value in self.link.counters.items()}}
