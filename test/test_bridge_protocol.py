@@ -1,4 +1,7 @@
-"""The vessel datagram format, version 1: layout, every rejection reason, fuzz, sequences."""
+"""The vessel datagram format, version 1 (unsigned): layout, every rejection reason, fuzz, sequences.
+
+Version 2 (signed) is test_bridge_signing.py.
+"""
 
 import math
 import random
@@ -12,7 +15,7 @@ import pytest
 from mass_control.bridge.protocol import (
     FLAG_ENU_FLU,
     MAX_DATAGRAM_BYTES,
-    REASONS,
+    UNSIGNED_REASONS,
     Command,
     DatagramError,
     Heartbeat,
@@ -116,11 +119,11 @@ def test_every_reason_is_produced_by_a_crafted_datagram():
         "bad_version": _with_crc(header_of(version=2) + payload),
         "bad_kind": _with_crc(header_of(kind=4) + payload),
         "bad_length": state + b"\x00",
-        "bad_checksum": state[:30] + bytes([state[30] ^ 0x01]) + state[31:],
+        "bit_flipped": state[:30] + bytes([state[30] ^ 0x01]) + state[31:],
         "bad_flags": _with_crc(header_of(flags=0x0100) + payload),
         "non_finite": _with_crc(header_of() + struct.pack("<6d", 0, 0, math.nan, 0, 0, 0)),
     }
-    assert sorted(crafted) == sorted(REASONS)
+    assert sorted(crafted) == sorted(UNSIGNED_REASONS)
     assert {reason: _reason(datagram) for reason, datagram in crafted.items()} == {
         reason: reason for reason in crafted}
 
@@ -156,7 +159,7 @@ def test_checksum_is_checked_before_flags_and_finiteness():
     # A bad flag and a NaN behind a wrong crc: the crc error is what is reported.
     body = struct.pack("<4sBBHIq", b"MASS", 1, 2, 0x8000, 0, 0) + struct.pack("<3d", math.nan,
                                                                                0, 0)
-    assert _reason(body + struct.pack("<I", zlib.crc32(body) ^ 1)) == "bad_checksum"
+    assert _reason(body + struct.pack("<I", zlib.crc32(body) ^ 1)) == "bit_flipped"
     assert _reason(_with_crc(body)) == "bad_flags"
 
 
@@ -179,7 +182,7 @@ def test_random_bytes_raise_only_datagram_errors():
             pytest.fail(f"random bytes decoded: {data!r}")
     # Lengths, magic, version and kind were all hit, and at least one datagram got to the crc.
     assert {"oversized", "truncated", "bad_magic", "bad_version", "bad_kind",
-            "bad_checksum"} <= reasons
+            "bit_flipped"} <= reasons
 
 
 def test_every_single_bit_flip_of_a_valid_datagram_is_rejected():
@@ -260,8 +263,8 @@ def _receive(link, now_ns, expected, timeout_s=2.0):
 
 
 def test_two_links_exchange_every_kind():
-    with UdpLink(LOOPBACK, timeout_ns=TIMEOUT_NS) as bridge, \
-            UdpLink(LOOPBACK, bridge.address, timeout_ns=TIMEOUT_NS) as vessel:
+    with UdpLink(LOOPBACK, timeout_ns=TIMEOUT_NS, keys=None) as bridge, \
+            UdpLink(LOOPBACK, bridge.address, timeout_ns=TIMEOUT_NS, keys=None) as vessel:
         assert bridge.address[1] != 0 and bridge.peer is None
         assert vessel.send_state(1_000, STATE, FLAG_ENU_FLU)
         assert vessel.send_heartbeat(2_000)
@@ -289,22 +292,23 @@ def test_malformed_datagrams_are_counted_by_reason_and_never_returned(raw_socket
                                  + state[20:-4]),
         "bad_kind": _with_crc(struct.pack("<4sBBHIq", b"MASS", 1, 0, 0, 6, 1) + state[20:-4]),
         "bad_length": state[:-4] + bytes(8) + state[-4:],
-        "bad_checksum": state[:-1] + bytes([state[-1] ^ 0x80]),
+        "bit_flipped": state[:-1] + bytes([state[-1] ^ 0x80]),
         "bad_flags": _with_crc(struct.pack("<4sBBHIq", b"MASS", 1, 1, 2, 6, 1) + state[20:-4]),
         "non_finite": _with_crc(header + struct.pack("<6d", 0, 0, 0, math.inf, 0, 0)),
     }
-    with UdpLink(LOOPBACK, raw_socket.getsockname(), timeout_ns=TIMEOUT_NS) as link:
+    with UdpLink(LOOPBACK, raw_socket.getsockname(), timeout_ns=TIMEOUT_NS, keys=None) as link:
         for datagram in malformed.values():
             raw_socket.sendto(datagram, link.address)
         raw_socket.sendto(state, link.address)
         received = _receive(link, 0, expected=len(malformed) + 1)
         assert [(d.sequence, d.payload) for d in received] == [(5, STATE)]
-        assert {reason: link.counters[reason] for reason in REASONS} == dict.fromkeys(REASONS, 1)
+        assert {reason: link.counters[reason] for reason in UNSIGNED_REASONS} == dict.fromkeys(
+            UNSIGNED_REASONS, 1)
         assert (link.counters["received"], link.counters["accepted"]) == (10, 1)
 
 
 def test_replayed_and_late_datagrams_are_counted_and_dropped(raw_socket):
-    with UdpLink(LOOPBACK, raw_socket.getsockname(), timeout_ns=TIMEOUT_NS) as link:
+    with UdpLink(LOOPBACK, raw_socket.getsockname(), timeout_ns=TIMEOUT_NS, keys=None) as link:
         for sequence in (10, 10, 12, 11, 13):  # a replay, then 11 arriving after 12
             raw_socket.sendto(encode_heartbeat(sequence, sequence), link.address)
         received = _receive(link, 0, expected=5)
@@ -313,7 +317,7 @@ def test_replayed_and_late_datagrams_are_counted_and_dropped(raw_socket):
 
 
 def test_datagrams_from_another_address_are_dropped(raw_socket):
-    with UdpLink(LOOPBACK, timeout_ns=TIMEOUT_NS) as link, \
+    with UdpLink(LOOPBACK, timeout_ns=TIMEOUT_NS, keys=None) as link, \
             socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as intruder:
         raw_socket.sendto(encode_heartbeat(0, 0), link.address)
         assert len(_receive(link, 0, expected=1)) == 1  # the peer is learned
@@ -325,7 +329,7 @@ def test_datagrams_from_another_address_are_dropped(raw_socket):
 
 
 def test_a_configured_peer_is_never_replaced(raw_socket):
-    with UdpLink(LOOPBACK, raw_socket.getsockname(), timeout_ns=TIMEOUT_NS) as link, \
+    with UdpLink(LOOPBACK, raw_socket.getsockname(), timeout_ns=TIMEOUT_NS, keys=None) as link, \
             socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as intruder:
         intruder.sendto(encode_heartbeat(0, 0), link.address)  # long after any timeout
         assert _receive(link, 10 * TIMEOUT_NS, expected=1) == []
@@ -333,7 +337,7 @@ def test_a_configured_peer_is_never_replaced(raw_socket):
 
 
 def test_a_learned_peer_is_learned_again_after_a_timeout(raw_socket):
-    with UdpLink(LOOPBACK, timeout_ns=TIMEOUT_NS) as link, \
+    with UdpLink(LOOPBACK, timeout_ns=TIMEOUT_NS, keys=None) as link, \
             socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as restarted:
         restarted.bind(LOOPBACK)
         raw_socket.sendto(encode_heartbeat(50, 0), link.address)
@@ -347,7 +351,7 @@ def test_a_learned_peer_is_learned_again_after_a_timeout(raw_socket):
 
 
 def test_peer_timeout_and_resync_after_a_restart(raw_socket):
-    with UdpLink(LOOPBACK, raw_socket.getsockname(), timeout_ns=TIMEOUT_NS) as link:
+    with UdpLink(LOOPBACK, raw_socket.getsockname(), timeout_ns=TIMEOUT_NS, keys=None) as link:
         assert not link.peer_alive(0)
         raw_socket.sendto(encode_heartbeat(1000, 0), link.address)
         _receive(link, 0, expected=1)
@@ -364,7 +368,7 @@ def test_peer_timeout_and_resync_after_a_restart(raw_socket):
 
 
 def test_heartbeat_due_after_each_period():
-    with UdpLink(LOOPBACK, timeout_ns=TIMEOUT_NS) as link:
+    with UdpLink(LOOPBACK, timeout_ns=TIMEOUT_NS, keys=None) as link:
         assert link.heartbeat_due(0, 200)
         link.send_heartbeat(100)  # no peer yet: counted, not sent, but the period restarts
         assert not link.heartbeat_due(299, 200) and link.heartbeat_due(300, 200)
@@ -372,7 +376,7 @@ def test_heartbeat_due_after_each_period():
 
 
 def test_a_send_error_is_counted_not_raised(raw_socket):
-    with UdpLink(LOOPBACK, raw_socket.getsockname(), timeout_ns=TIMEOUT_NS) as link:
+    with UdpLink(LOOPBACK, raw_socket.getsockname(), timeout_ns=TIMEOUT_NS, keys=None) as link:
         assert not link.send(bytes(70_000))  # larger than any UDP datagram: EMSGSIZE
         assert (link.counters["send_errors"], link.counters["sent"]) == (1, 0)
         assert link.next_sequence() == 0  # raw sends take no sequence number
