@@ -1,4 +1,4 @@
-"""The vessel datagram format, version 1 (unsigned): layout, every rejection reason, fuzz, sequences.
+"""The vessel datagram format, version 1 (unsigned): layout, rejection reasons, fuzz, sequences.
 
 Version 2 (signed) is test_bridge_signing.py.
 """

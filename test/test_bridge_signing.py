@@ -114,7 +114,7 @@ def test_signer_timestamps_strictly_increase_even_when_the_clock_steps_back():
 def test_keys_must_be_32_bytes_with_an_id_of_0_to_255():
     with pytest.raises(ValueError, match="31 bytes, expected 32"):
         Key(1, bytes(31))
-    with pytest.raises(ValueError, match="not in 0..255"):
+    with pytest.raises(ValueError, match=r"not in 0\.\.255"):
         Key(256, bytes(32))
     assert "secret" not in repr(KEY_A) and "\\x00" not in repr(KEY_A)
 
@@ -347,8 +347,8 @@ def test_a_bad_key_file_is_refused_in_one_line(tmp_path, text, mode, message):
 
 
 def test_a_missing_key_file_says_how_to_make_one(tmp_path):
-    with pytest.raises(ConfigurationError, match="does not exist .make one with python -m "
-                                                 "mass_control.bridge.keys new"):
+    with pytest.raises(ConfigurationError, match=r"does not exist \(make one with python -m "
+                                                 r"mass_control\.bridge\.keys new"):
         load_key_file(tmp_path / "absent")
 
 
