@@ -34,3 +34,12 @@ def nodes(colcon_install, domain_id, tmp_path):
     processes = NodeProcesses(colcon_install, domain_id, tmp_path)
     yield processes
     processes.stop_all()
+
+
+@pytest.fixture(scope="session")
+def vessel_keys(tmp_path_factory):
+    """(path, KeyRing) of a fresh key file, mode 0600, as a sea trial would make it."""
+    from mass_control.bridge.keys import load_key_file, write_new_key_file
+    path = tmp_path_factory.mktemp("keys") / "vessel.key"
+    write_new_key_file(path, key_id=1)
+    return path, load_key_file(path)

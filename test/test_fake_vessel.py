@@ -6,6 +6,7 @@ import json
 import math
 import random
 import select
+import signal
 import subprocess
 import sys
 import time
@@ -20,8 +21,10 @@ from mass_control.bridge.protocol import (
     Command,
     Kind,
     State,
+    encode_command,
     swap_state_frames,
 )
+from mass_control.bridge.signing import Key, Signer
 from mass_control.bridge.udp_link import UdpLink
 from mass_sim.config_files import config_file, load_yaml_mapping
 from mass_sim.kinematics import body_from_earth, wrap_to_pi
@@ -144,14 +147,19 @@ class Run:
         return json.loads(self.stdout[-1])
 
 
-def _run_fake_vessel(*args, answer=lambda datagram: None, duration_s):
-    """Run fake_vessel against a UdpLink; ``answer(state datagram)`` -> (Command, flags) | None.
+def _run_fake_vessel(keys, *args, answer=lambda datagram: None, duration_s):
+    """Run fake_vessel against a UdpLink; ``answer(state datagram)`` -> (Command, flags), raw
+    bytes to send from the link's socket, or None.
 
+    ``keys``: (key file, KeyRing) for protocol v2, None for v1 (--allow-unauthenticated).
     The process is killed by PID if anything goes wrong or it overruns.
     """
-    with UdpLink(("127.0.0.1", 0), timeout_ns=1000 * MS) as link:
+    key_args = ["--allow-unauthenticated"] if keys is None else ["--key-file", str(keys[0])]
+    with UdpLink(("127.0.0.1", 0), timeout_ns=1000 * MS,
+                 keys=None if keys is None else keys[1]) as link:
         command = [sys.executable, "-m", "mass_control.bridge.fake_vessel", "--bridge",
-                   f"127.0.0.1:{link.address[1]}", "--duration", str(duration_s), *args]
+                   f"127.0.0.1:{link.address[1]}", "--duration", str(duration_s), *key_args,
+                   *args]
         process = subprocess.Popen(command, cwd=REPO, stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, text=True)
         try:
@@ -168,7 +176,9 @@ def _run_fake_vessel(*args, answer=lambda datagram: None, duration_s):
                     if datagram.kind == Kind.STATE:
                         states.append((now_ns, datagram))
                         reply = answer(datagram)
-                        if reply is not None:
+                        if isinstance(reply, bytes):
+                            link.send(reply)
+                        elif reply is not None:
                             link.send_command(datagram.stamp_ns, *reply)
                     else:
                         heartbeats.append(datagram)
@@ -186,9 +196,9 @@ def _run_fake_vessel(*args, answer=lambda datagram: None, duration_s):
 
 
 def test_states_arrive_in_real_time_and_a_surge_command_accelerates_the_vessel(
-        scenario, tmp_path):
+        scenario, tmp_path, vessel_keys):
     log_path = tmp_path / "vessel.npz"
-    run = _run_fake_vessel("--state-rate", "50", "--summary", "--log", str(log_path),
+    run = _run_fake_vessel(vessel_keys, "--state-rate", "50", "--summary", "--log", str(log_path),
                            answer=lambda datagram: (SURGE, 0), duration_s=2)
     assert run.returncode == 0, run.stderr
     stamps = np.array([datagram.stamp_ns for _, datagram in run.states])
@@ -223,9 +233,9 @@ def test_states_arrive_in_real_time_and_a_surge_command_accelerates_the_vessel(
         assert datagram.payload == State(eta[0], eta[1], wrap_to_pi(eta[2]), u, v, r)
 
 
-def test_without_a_valid_command_the_vessel_stays_nearly_at_rest():
+def test_without_a_valid_command_the_vessel_stays_nearly_at_rest(vessel_keys):
     # Commands in the wrong frames (ENU/FLU flag to a NED vessel) are refused, not applied.
-    run = _run_fake_vessel("--state-rate", "50", "--summary",
+    run = _run_fake_vessel(vessel_keys, "--state-rate", "50", "--summary",
                            answer=lambda datagram: (SURGE, FLAG_ENU_FLU), duration_s=1)
     assert run.returncode == 0, run.stderr
     assert len(run.states) == 50
@@ -240,7 +250,7 @@ def test_without_a_valid_command_the_vessel_stays_nearly_at_rest():
     assert len(run.heartbeats) == summary["heartbeats_sent"] == 5
 
 
-def test_the_wrench_drops_to_zero_a_command_timeout_after_the_last_command(tmp_path):
+def test_the_wrench_drops_to_zero_a_command_timeout_after_the_last_command(tmp_path, vessel_keys):
     log_path = tmp_path / "vessel.npz"
     first_stamp = {}
 
@@ -248,7 +258,7 @@ def test_the_wrench_drops_to_zero_a_command_timeout_after_the_last_command(tmp_p
         first = first_stamp.setdefault("ns", datagram.stamp_ns)
         return (SURGE, 0) if datagram.stamp_ns - first < 500 * MS else None
 
-    run = _run_fake_vessel("--state-rate", "50", "--summary", "--log", str(log_path),
+    run = _run_fake_vessel(vessel_keys, "--state-rate", "50", "--summary", "--log", str(log_path),
                            "--command-timeout", "0.2", answer=answer_for_half_a_second,
                            duration_s=1.5)
     assert run.returncode == 0, run.stderr
@@ -264,12 +274,13 @@ def test_the_wrench_drops_to_zero_a_command_timeout_after_the_last_command(tmp_p
     assert speed[34] > 0.25 and np.all(np.diff(speed[36:]) < 0.0)
 
 
-def test_enu_frames_send_flag_bit_0_and_the_converted_pose(tmp_path):
+def test_enu_frames_send_flag_bit_0_and_the_converted_pose(tmp_path, vessel_keys):
     log_path = tmp_path / "vessel.npz"
     # FLU: 10 N forward and +1 N m about up, i.e. turning to port (counter-clockwise).
     turn_left = Command(surge=10.0, sway=0.0, yaw=1.0)
-    run = _run_fake_vessel("--state-rate", "50", "--frames", "enu", "--log", str(log_path),
-                           answer=lambda datagram: (turn_left, FLAG_ENU_FLU), duration_s=1)
+    run = _run_fake_vessel(vessel_keys, "--state-rate", "50", "--frames", "enu", "--log",
+                           str(log_path), answer=lambda datagram: (turn_left, FLAG_ENU_FLU),
+                           duration_s=1)
     assert run.returncode == 0, run.stderr
     assert len(run.states) == 50
     assert all(datagram.flags == FLAG_ENU_FLU for _, datagram in run.states)
@@ -292,8 +303,8 @@ def test_enu_frames_send_flag_bit_0_and_the_converted_pose(tmp_path):
                                    atol=1e-12)
 
 
-def test_fault_injection_drops_and_reorders_states_and_the_link_rejects_the_late_ones():
-    run = _run_fake_vessel("--state-rate", "100", "--drop", "0.2", "--reorder", "0.2",
+def test_fault_injection_drops_and_reorders_states_and_the_link_rejects_the_late_ones(vessel_keys):
+    run = _run_fake_vessel(vessel_keys, "--state-rate", "100", "--drop", "0.2", "--reorder", "0.2",
                            "--seed", "3", "--summary", duration_s=1)
     assert run.returncode == 0, run.stderr
     summary = run.summary
@@ -314,3 +325,91 @@ def test_a_bad_state_rate_exits_2_with_a_clear_message():
     assert result.returncode == 2
     assert "--state-rate 70 Hz does not divide the integration rate 1000 Hz" in result.stderr
     assert "Traceback" not in result.stderr and result.stdout == ""
+
+
+# --- authentication and shutdown -------------------------------------------------------------
+
+
+def _fake_vessel_exits(*args):
+    return subprocess.run([sys.executable, "-m", "mass_control.bridge.fake_vessel", "--bridge",
+                           "127.0.0.1:9", "--duration", "0.1", *args], cwd=REPO,
+                          capture_output=True, text=True, timeout=60, check=False)
+
+
+def test_unsigned_forged_and_bit_flipped_commands_are_counted_and_never_applied(vessel_keys):
+    ring = vessel_keys[1]
+    forger = Signer(Key(ring.signing.key_id, bytes(32)))  # the right key id, a guessed key
+    genuine = Signer(ring.signing)
+    sent = {"forged": 0, "unsigned": 0, "bit_flipped": 0}
+
+    def attack(datagram):
+        reason = list(sent)[datagram.sequence % 3]
+        sent[reason] += 1
+        if reason == "forged":
+            return encode_command(0, datagram.stamp_ns, SURGE, 0, forger)
+        if reason == "unsigned":
+            return encode_command(0, datagram.stamp_ns, SURGE)
+        flipped = bytearray(encode_command(0, datagram.stamp_ns, SURGE, 0, genuine))
+        flipped[30] ^= 0x01  # a bit of the surge value (bytes 29-36), in transit
+        return bytes(flipped)
+
+    run = _run_fake_vessel(vessel_keys, "--state-rate", "50", "--summary", answer=attack,
+                           duration_s=1)
+    assert run.returncode == 0, run.stderr
+    summary = run.summary
+    assert len(run.states) == 50 and sum(sent.values()) == 50
+    assert (summary["protocol"], summary["key_ids"]) == (2, [1])
+    assert {reason: summary["rejected"][reason] for reason in sent} == sent
+    assert summary["commands_received"] == summary["commands_accepted"] == 0
+    assert summary["datagrams_received"] == 50  # the test sent nothing else
+    assert max(abs(datagram.payload.u) for _, datagram in run.states) < 0.005  # not moved
+
+
+def test_unauthenticated_speaks_version_1_and_warns():
+    run = _run_fake_vessel(None, "--state-rate", "50", "--summary",
+                           answer=lambda datagram: (SURGE, 0), duration_s=0.5)
+    assert run.returncode == 0, run.stderr
+    assert "fake_vessel: warning: running UNAUTHENTICATED (protocol v1)" in run.stderr
+    assert len(run.states) == 25 and all(d.key_id is None for _, d in run.states)
+    assert run.summary["protocol"] == 1 and run.summary["commands_accepted"] == 25
+
+
+def test_no_key_is_refused_in_one_line(tmp_path, vessel_keys):
+    readable = tmp_path / "shared.key"
+    readable.write_text(vessel_keys[0].read_text())
+    readable.chmod(0o644)
+    cases = {(): "no key: give --key-file",
+             ("--key-file", str(readable)): "accessible by group or others (mode 0644)",
+             ("--key-file", str(tmp_path / "none")): "does not exist",
+             ("--key-file", str(vessel_keys[0]), "--allow-unauthenticated"): "not both"}
+    for args, message in cases.items():
+        result = _fake_vessel_exits(*args)
+        assert result.returncode == 2, (args, result.stderr)
+        [line] = result.stderr.splitlines()
+        assert line.startswith("fake_vessel: error: ") and message in line, line
+        assert result.stdout == ""
+
+
+@pytest.mark.parametrize("signals", [1, 2])
+def test_sigint_once_or_twice_exits_cleanly_with_the_summary(vessel_keys, signals):
+    process = subprocess.Popen(
+        [sys.executable, "-m", "mass_control.bridge.fake_vessel", "--bridge", "127.0.0.1:9",
+         "--key-file", str(vessel_keys[0]), "--summary"], cwd=REPO, stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        ready, _, _ = select.select([process.stdout], [], [], STARTUP_TIMEOUT_S)
+        assert ready and process.stdout.readline().startswith("fake_vessel: listening on")
+        time.sleep(0.3)
+        for _ in range(signals):
+            process.send_signal(signal.SIGINT)
+            time.sleep(0.001)
+        stdout, stderr = process.communicate(timeout=STARTUP_TIMEOUT_S)
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            process.kill()
+        process.wait(timeout=STARTUP_TIMEOUT_S)
+    assert process.returncode in (0, 130), stderr
+    assert "Traceback" not in stderr and stderr == "", stderr
+    [line] = stdout.splitlines()
+    summary = json.loads(line)
+    assert summary["steps"] > 200 and summary["protocol"] == 2

@@ -45,6 +45,7 @@ from mass_sim.timing import NANOSECONDS, sleep_until
 from mass_sim.validation import ConfigurationError
 
 PROG = "fake_vessel"
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 class FakeVessel:
@@ -302,17 +303,20 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code (2 for a bad option or key file, 1 if the socket
     cannot bind, 0 after the duration or a signal)."""
     stop = _StopFlag()
-    previous = {signum: signal.signal(signum, stop.handle)
-                for signum in (signal.SIGINT, signal.SIGTERM)}
+    for signum in STOP_SIGNALS:
+        signal.signal(signum, stop.handle)
     try:
-        return _run(build_parser(), argv, stop)
+        return _run(argv, stop)
     finally:
-        for signum, handler in previous.items():
-            signal.signal(signum, handler)
+        # Exiting: ignore further signals. Python's finalization would otherwise put back
+        # SIG_DFL, and a second Ctrl-C during it would kill the process (exit -2).
+        for signum in STOP_SIGNALS:
+            signal.signal(signum, signal.SIG_IGN)
 
 
-def _run(parser: argparse.ArgumentParser, argv: list[str] | None, stop: _StopFlag) -> int:
-    """Everything of :func:`main` once the stop flag holds SIGINT and SIGTERM."""
+def _run(argv: list[str] | None, stop: _StopFlag) -> int:
+    """:func:`main` once ``stop`` takes SIGINT and SIGTERM."""
+    parser = build_parser()
     args = parser.parse_args(argv)
     if args.bridge[1] == 0:
         parser.error("--bridge needs a port in 1..65535")
