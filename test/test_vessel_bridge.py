@@ -9,6 +9,7 @@ import math
 import socket
 import time
 import zlib
+from dataclasses import astuple
 
 import numpy as np
 import pytest
@@ -16,20 +17,23 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from ros_harness import TopicRecorder, latest_values, statuses
+from ros_harness import TopicRecorder, latest_values, run_installed, statuses
 
 from mass_control.bridge.protocol import (
     FLAG_ENU_FLU,
     HEADER,
     MAGIC,
+    SIGNATURE,
     STATE_PAYLOAD,
     TRAILER,
-    VERSION,
+    VERSION_SIGNED,
     Command,
     Kind,
     State,
     encode_state,
+    seal,
 )
+from mass_control.bridge.signing import Key, Signer
 from mass_control.bridge.udp_link import UdpLink
 from mass_control.messages.convert import ns_from_time, odometry_sample
 from mass_control.reference.trajectory import CircleTrajectory
@@ -53,27 +57,29 @@ def bridge_status(recorder):
     return found[-1].message, latest_values(recorder, "mass_control: vessel_bridge")
 
 
-def raw_state(sequence, stamp_ns, values, flags=0):
-    """A STATE with any payload (NaN included) and a valid checksum."""
-    body = HEADER.pack(MAGIC, VERSION, Kind.STATE, flags, sequence, stamp_ns)
-    body += STATE_PAYLOAD.pack(*values)
-    return body + TRAILER.pack(zlib.crc32(body))
+def raw_state(sequence, values, signer, flags=0):
+    """A signed STATE with any payload (NaN included) or flags, a valid MAC and checksum."""
+    body = HEADER.pack(MAGIC, VERSION_SIGNED, Kind.STATE, flags, sequence, 0)
+    body += SIGNATURE.pack(signer.key.key_id, signer.next_timestamp())
+    return seal(body + STATE_PAYLOAD.pack(*values), signer)
 
 
 def with_crc(body):
     return body + TRAILER.pack(zlib.crc32(body))
 
 
-def malformed_datagrams(sequence):
-    """(counter, datagram) for each class the bridge must drop, all from the vessel's port."""
-    good = encode_state(sequence, 0, State(1.0, 2.0, 0.1, 0.5, 0.0, 0.0))
+def malformed_datagrams(sequence, key):
+    """(counter, datagram) for each class the bridge must drop, all from the vessel's port:
+    malformed, or not signed with ``key`` now."""
+    signer = Signer(key)
+    state = State(1.0, 2.0, 0.1, 0.5, 0.0, 0.0)
+    good = encode_state(sequence, 0, state, 0, signer)
     header = bytearray(good[:-4])
-    wrong_version, wrong_kind, wrong_flags = bytearray(header), bytearray(header), \
-        bytearray(header)
+    wrong_version, wrong_kind = bytearray(header), bytearray(header)
     wrong_version[4], wrong_kind[5] = 9, 7
-    wrong_flags[6] = 0x02
     flipped = bytearray(good)
     flipped[30] ^= 0x10
+    ahead = Signer(key, lambda: time.time_ns() + 60 * 10**9)  # a clock a minute ahead
     return [
         ("link_truncated", good[:40]),
         ("link_oversized", bytes(600)),
@@ -81,41 +87,48 @@ def malformed_datagrams(sequence):
         ("link_bad_version", with_crc(bytes(wrong_version))),
         ("link_bad_kind", with_crc(bytes(wrong_kind))),
         ("link_bad_length", with_crc(bytes(header) + b"\x00" * 8)),
-        ("link_bad_checksum", bytes(flipped)),
-        ("link_bad_flags", with_crc(bytes(wrong_flags))),
-        ("link_non_finite", raw_state(sequence, 0, (math.nan, 0.0, 0.0, 0.0, 0.0, 0.0))),
+        ("link_bit_flipped", bytes(flipped)),
+        ("link_bad_flags", raw_state(sequence, astuple(state), signer, flags=0x02)),
+        ("link_non_finite", raw_state(sequence, (math.nan, 0.0, 0.0, 0.0, 0.0, 0.0), signer)),
+        ("link_unsigned", encode_state(sequence, 0, state)),
+        ("link_unknown_key", encode_state(sequence, 0, state, 0, Signer(Key(99, bytes(32))))),
+        ("link_forged", encode_state(sequence, 0, state, 0,
+                                     Signer(Key(key.key_id, bytes(32))))),
+        ("link_stale", encode_state(sequence, 0, state, 0, ahead)),
     ]
 
 
-def test_bad_datagrams_are_counted_and_never_published(nodes, domain_id):
+def test_bad_datagrams_are_counted_and_never_published(nodes, domain_id, vessel_keys):
     bridge_port, vessel_port = free_port(), free_port()
+    key_file, keys = vessel_keys
     recorder = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL),
                                          "/diagnostics": (DiagnosticArray, KEEP_ALL)})
     vessel = UdpLink(("127.0.0.1", vessel_port), ("127.0.0.1", bridge_port),
-                     timeout_ns=10**9)
+                     timeout_ns=10**9, keys=keys)
     stranger = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     publisher = recorder.node.create_publisher(WrenchStamped, "wrench", KEEP_ALL)
     try:
         nodes.start("bridge", "vessel_bridge", "--ros-args", "-p", f"bind_port:={bridge_port}",
-                    "-p", f"vessel_port:={vessel_port}", "-p", "link_timeout:=2.0")
+                    "-p", f"vessel_port:={vessel_port}", "-p", "link_timeout:=2.0",
+                    "-p", f"key_file:={key_file}")
         recorder.wait_for_publishers("odom", 1, timeout=30)
         base_ns = 5_000 * 10**9
-        sent = []
+        sent, datagrams = [], []
 
         def send_good(k):
             state = State(float(k), -float(k), 0.1 * k, 0.5, 0.0, 0.01)
-            vessel.send(encode_state(vessel.next_sequence(), base_ns + k * 10 * MS, state))
+            datagrams.append(vessel.encode_state(base_ns + k * 10 * MS, state))
+            vessel.send(datagrams[-1])
             sent.append(state)
             time.sleep(0.01)
 
         for k in range(5):
             send_good(k)
-        replay = encode_state(1, base_ns + 999 * MS, State(9.0, 9.0, 0.0, 0.0, 0.0, 0.0))
-        for _, datagram in malformed_datagrams(vessel.next_sequence()):
+        for _, datagram in malformed_datagrams(vessel.next_sequence(), keys.signing):
             vessel.send(datagram)
-        vessel.send(replay)
-        vessel.send(encode_state(vessel.next_sequence(), base_ns + 60 * MS,  # wrong frames
-                                 State(7.0, 7.0, 0.0, 0.0, 0.0, 0.0), FLAG_ENU_FLU))
+        vessel.send(datagrams[1])  # a genuine datagram again: replayed
+        vessel.send_state(base_ns + 60 * MS, State(7.0, 7.0, 0.0, 0.0, 0.0, 0.0),
+                          FLAG_ENU_FLU)  # wrong frames
         stranger.sendto(encode_state(10**6, base_ns, State(8.0, 8.0, 0.0, 0.0, 0.0, 0.0)),
                         ("127.0.0.1", bridge_port))
         for k in range(5, 8):
@@ -153,26 +166,28 @@ def test_bad_datagrams_are_counted_and_never_published(nodes, domain_id):
     assert xs == [s.x for s in sent]
     stamps = [ns_from_time(o.header.stamp) for o in odometry]
     assert np.diff(stamps).tolist()[:4] == [10 * MS] * 4  # the vessel's intervals, kept
-    for counter, _ in malformed_datagrams(0):
+    for counter, _ in malformed_datagrams(0, keys.signing):
         assert values[counter] == "1", (counter, values)
+    assert values["protocol"] == "protocol v2, key ids [1] (signing with 1)"
     assert values["link_replayed"] == "1" and values["link_wrong_source"] == "1"
     assert values["frame_mismatch"] == "1" and values["non_finite_wrenches"] == "1"
     assert values["commands_sent"] == "1" and message == "link up"
     [command] = commands
     assert command.stamp_ns == base_ns + 70 * MS  # the stamp of the STATE it answers
-    assert command.payload == Command(12.5, 0.0, -1.5)
+    assert command.payload == Command(12.5, 0.0, -1.5) and command.key_id == 1
     assert nodes.procs["bridge"].poll() is None  # still running
 
 
-def test_heartbeat_and_link_loss_are_reported(nodes, domain_id):
+def test_heartbeat_and_link_loss_are_reported_unauthenticated(nodes, domain_id):
+    """With allow_unauthenticated: protocol v1 as before, and a warning at start."""
     bridge_port, vessel_port = free_port(), free_port()
     recorder = TopicRecorder(domain_id, {"/diagnostics": (DiagnosticArray, KEEP_ALL)})
     vessel = UdpLink(("127.0.0.1", vessel_port), ("127.0.0.1", bridge_port),
-                     timeout_ns=10**9)
+                     timeout_ns=10**9, keys=None)
     try:
         nodes.start("bridge", "vessel_bridge", "--ros-args", "-p", f"bind_port:={bridge_port}",
                     "-p", f"vessel_port:={vessel_port}", "-p", "link_timeout:=0.5",
-                    "-p", "heartbeat_period:=0.1")
+                    "-p", "heartbeat_period:=0.1", "-p", "allow_unauthenticated:=true")
         deadline = time.monotonic() + 30
         while bridge_status(recorder)[0] is None:
             assert time.monotonic() < deadline, nodes.log("bridge")
@@ -195,6 +210,8 @@ def test_heartbeat_and_link_loss_are_reported(nodes, domain_id):
     assert len(heartbeats) >= 8 and 0.095 < np.median(spacing) < 0.12, spacing
     assert up_message == "link up"
     assert down_message.startswith("link down") and values["link_losses"] == "1"
+    assert values["protocol"] == "protocol v1 (unauthenticated)"
+    assert "running UNAUTHENTICATED (protocol v1)" in nodes.log("bridge")
 
 
 def test_vessel_parameter_file_sets_only_declared_parameters():
@@ -215,16 +232,32 @@ def test_vessel_parameter_file_sets_only_declared_parameters():
 
 
 def test_bridge_refuses_a_heartbeat_slower_than_its_timeout(colcon_install):
-    from ros_harness import run_installed
     proc = run_installed(colcon_install, "vessel_bridge", "--ros-args", "-p",
                          "link_timeout:=0.1", "-p", "heartbeat_period:=0.2", timeout=60)
     assert proc.returncode == 2 and "link_timeout" in proc.stderr
     assert "Traceback" not in proc.stderr
 
 
+def test_bridge_refuses_to_start_without_a_usable_key(colcon_install, tmp_path, vessel_keys):
+    shared = tmp_path / "shared.key"
+    shared.write_text(vessel_keys[0].read_text())
+    shared.chmod(0o640)
+    cases = {(): "no key: give parameter 'key_file'",
+             ("-p", f"key_file:={shared}"): "accessible by group or others (mode 0640)",
+             ("-p", f"key_file:={tmp_path / 'none'}"): "does not exist",
+             ("-p", f"key_file:={vessel_keys[0]}", "-p", "allow_unauthenticated:=true"):
+                 "not both"}
+    for args, message in cases.items():
+        proc = run_installed(colcon_install, "vessel_bridge", "--ros-args", *args, timeout=60)
+        assert proc.returncode == 2, (args, proc.stderr)
+        assert "vessel_bridge: error: " in proc.stderr and message in proc.stderr, proc.stderr
+        assert "[FATAL]" in proc.stderr and "Traceback" not in proc.stderr
+
+
 @pytest.mark.parametrize("law", ["ast_tde"])
 def test_udp_closed_loop_tracks_in_enu_with_drops_and_reordering(nodes, domain_id, tmp_path,
-                                                                  colcon_install, law):
+                                                                  colcon_install, law,
+                                                                  vessel_keys):
     """30 s at 100 Hz, 5 % of STATEs dropped and 5 % reordered, the vessel speaking ENU/FLU:
     the ship is on the track after the transient (the offline 100 Hz run: 0.12 m, 0.04 m,
     0.21 rad at most over 20-30 s)."""
@@ -241,6 +274,7 @@ def test_udp_closed_loop_tracks_in_enu_with_drops_and_reordering(nodes, domain_i
         f"controller:\n  ros__parameters:\n    autostart: true\n"
         f"vessel_bridge:\n  ros__parameters:\n    bind_port: {bridge_port}\n"
         f"    vessel_port: {vessel_port}\n    vessel_frames: enu_flu\n"
+        f"    key_file: {vessel_keys[0]}\n"
         f"reference:\n  ros__parameters:\n    start_time: {start_time}\n")
     params = ["--params-file", str(colcon_install / "mass_control" / "share" / "mass_control"
                                    / "config" / "vessel.yaml"), "--params-file", str(trial)]
@@ -254,7 +288,8 @@ def test_udp_closed_loop_tracks_in_enu_with_drops_and_reordering(nodes, domain_i
         nodes.start("vessel", "fake_vessel", "--bind", f"127.0.0.1:{vessel_port}",
                     "--bridge", f"127.0.0.1:{bridge_port}", "--frames", "enu",
                     "--state-rate", "100", "--duration", "30", "--drop", "0.05",
-                    "--reorder", "0.05", "--seed", "3", "--log", str(log), "--summary")
+                    "--reorder", "0.05", "--seed", "3", "--log", str(log), "--summary",
+                    "--key-file", str(vessel_keys[0]))
         assert nodes.wait("vessel", timeout=90) == 0, nodes.log("vessel")
         time.sleep(1.5)
         _, bridge = bridge_status(recorder)
