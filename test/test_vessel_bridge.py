@@ -4,9 +4,15 @@ The test plays the vessel with a UdpLink of its own (malformed-datagram classes)
 fake_vessel (the closed loop fake_vessel <-UDP-> vessel_bridge <-DDS-> controller).
 """
 
+import contextlib
 import json
 import math
+import os
+import select
+import signal
 import socket
+import subprocess
+import sys
 import time
 import zlib
 from dataclasses import astuple
@@ -17,7 +23,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from ros_harness import TopicRecorder, latest_values, run_installed, statuses
+from ros_harness import REPO, TopicRecorder, latest_values, run_installed, statuses
 
 from mass_control.bridge.protocol import (
     FLAG_ENU_FLU,
@@ -35,7 +41,7 @@ from mass_control.bridge.protocol import (
 )
 from mass_control.bridge.signing import Key, Signer
 from mass_control.bridge.udp_link import UdpLink
-from mass_control.messages.convert import ns_from_time, odometry_sample
+from mass_control.messages.convert import ns_from_time, odometry_sample, wrench_vector
 from mass_control.reference.trajectory import CircleTrajectory
 from mass_sim.measurement import measurement_from_odometry
 
@@ -254,6 +260,51 @@ def test_bridge_refuses_to_start_without_a_usable_key(colcon_install, tmp_path, 
         assert "[FATAL]" in proc.stderr and "Traceback" not in proc.stderr
 
 
+def start_controller_side(nodes, colcon_install, directory, law, bridge_port, vessel_port,
+                          frames, key_file, label=""):
+    """vessel_bridge, reference and controller (autostart) from the installed sea-trial file
+    with this test's on top; returns the trajectory's start time [s, ROS = wall clock]."""
+    start_time = round(time.time() + 8.0, 3)
+    # The sea-trial parameter file as installed, then this test's own file on top (a later
+    # file wins for the same node; -p would not beat a node-named section).
+    trial = directory / f"trial{label}.yaml"
+    trial.write_text(
+        f"controller:\n  ros__parameters:\n    autostart: true\n"
+        f"vessel_bridge:\n  ros__parameters:\n    bind_port: {bridge_port}\n"
+        f"    vessel_port: {vessel_port}\n    vessel_frames: {frames}\n"
+        f"    key_file: {key_file}\n"
+        f"reference:\n  ros__parameters:\n    start_time: {start_time}\n")
+    params = ["--params-file", str(colcon_install / "mass_control" / "share" / "mass_control"
+                                   / "config" / "vessel.yaml"), "--params-file", str(trial)]
+    nodes.start(f"bridge{label}", "vessel_bridge", "--ros-args", *params)
+    nodes.start(f"reference{label}", "reference", "--ros-args", *params)
+    nodes.start(f"controller{label}", "controller", "--ros-args", "-p", f"law:={law}", *params)
+    return start_time
+
+
+def loop_recorder(domain_id):
+    """A recorder of odom, wrench and /diagnostics."""
+    return TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL),
+                                     "wrench": (WrenchStamped, KEEP_ALL),
+                                     "/diagnostics": (DiagnosticArray, KEEP_ALL)})
+
+
+def tracking_errors(odometry, start_time, from_s):
+    """(n, 3) x, y [m] and yaw [rad] errors against the reference, from ``from_s`` [s after
+    the trajectory's start] on."""
+    trajectory = CircleTrajectory(start_time_s=start_time)
+    errors, previous = [], None
+    for message in odometry:
+        t_s = ns_from_time(message.header.stamp) / 1e9
+        eta, _ = measurement_from_odometry(odometry_sample(message), previous)
+        previous = eta[2]
+        if t_s - start_time >= from_s:
+            desired = trajectory.sample(t_s)[0]
+            errors.append([eta[0] - desired[0], eta[1] - desired[1],
+                           math.remainder(eta[2] - desired[2], 2 * math.pi)])
+    return np.asarray(errors)
+
+
 @pytest.mark.parametrize("law", ["ast_tde"])
 def test_udp_closed_loop_tracks_in_enu_with_drops_and_reordering(nodes, domain_id, tmp_path,
                                                                   colcon_install, law,
@@ -262,26 +313,11 @@ def test_udp_closed_loop_tracks_in_enu_with_drops_and_reordering(nodes, domain_i
     the ship is on the track after the transient (the offline 100 Hz run: 0.12 m, 0.04 m,
     0.21 rad at most over 20-30 s)."""
     bridge_port, vessel_port = free_port(), free_port()
-    recorder = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL),
-                                         "wrench": (WrenchStamped, KEEP_ALL),
-                                         "/diagnostics": (DiagnosticArray, KEEP_ALL)})
-    start_time = round(time.time() + 8.0, 3)
+    recorder = loop_recorder(domain_id)
     log = tmp_path / "vessel.npz"
-    # The sea-trial parameter file as installed, then this test's own file on top (a later
-    # file wins for the same node; -p would not beat a node-named section).
-    trial = tmp_path / "trial.yaml"
-    trial.write_text(
-        f"controller:\n  ros__parameters:\n    autostart: true\n"
-        f"vessel_bridge:\n  ros__parameters:\n    bind_port: {bridge_port}\n"
-        f"    vessel_port: {vessel_port}\n    vessel_frames: enu_flu\n"
-        f"    key_file: {vessel_keys[0]}\n"
-        f"reference:\n  ros__parameters:\n    start_time: {start_time}\n")
-    params = ["--params-file", str(colcon_install / "mass_control" / "share" / "mass_control"
-                                   / "config" / "vessel.yaml"), "--params-file", str(trial)]
     try:
-        nodes.start("bridge", "vessel_bridge", "--ros-args", *params)
-        nodes.start("reference", "reference", "--ros-args", *params)
-        nodes.start("controller", "controller", "--ros-args", "-p", f"law:={law}", *params)
+        start_time = start_controller_side(nodes, colcon_install, tmp_path, law, bridge_port,
+                                           vessel_port, "enu_flu", vessel_keys[0])
         recorder.wait_for_publishers("wrench", 1, timeout=40)
         recorder.wait_for_publishers("odom", 1, timeout=40)
         time.sleep(max(0.0, start_time - time.time()))
@@ -302,18 +338,113 @@ def test_udp_closed_loop_tracks_in_enu_with_drops_and_reordering(nodes, domain_i
     assert int(bridge["link_replayed"]) > 50 and bridge["frame_mismatch"] == "0"
     assert len(wrenches) >= len(odometry) - 5
     assert summary["commands_accepted"] > 2000 and summary["frame_mismatch"] == 0, summary
-    trajectory = CircleTrajectory(start_time_s=start_time)
-    errors, previous = [], None
-    for message in odometry:
-        t_s = ns_from_time(message.header.stamp) / 1e9
-        eta, _ = measurement_from_odometry(odometry_sample(message), previous)
-        previous = eta[2]
-        if t_s - start_time >= 20.0:
-            desired = trajectory.sample(t_s)[0]
-            errors.append([eta[0] - desired[0], eta[1] - desired[1],
-                           math.remainder(eta[2] - desired[2], 2 * math.pi)])
-    late = np.abs(np.asarray(errors)).max(axis=0)
+    errors = tracking_errors(odometry, start_time, 20.0)
+    late = np.abs(errors).max(axis=0)
     print(f"bridge loop: {len(odometry)} odometry, replayed {bridge['link_replayed']}, "
           f"max |e| over 20-30 s {late}")  # docs/reliability.md
     assert len(errors) > 800
     assert (late < [0.5, 0.5, 0.35]).all(), late
+
+
+ATTACK_DURATION_S = 35.0
+STATE_RATE_HZ = 50
+ATTACKS = ("forged", "unsigned", "unknown_key", "replayed", "bit_flipped")
+
+
+def _run_through_attacker(nodes, colcon_install, directory, keys, attack, label):
+    """fake_vessel <-UDP-> attacker <-UDP-> vessel_bridge <-DDS-> controller, 35 s at 50 Hz
+    (NED); the attacker attacks both ends from 1 s to 34 s after the vessel's first datagram,
+    or only forwards. Returns odometry, wrenches, the bridge's last values, the vessel's summary and
+    log, the attacker's counts and the trajectory's start time."""
+    bridge_port, vessel_port, attacker_vessel_side, attacker_bridge_side = (
+        free_port() for _ in range(4))
+    recorder = loop_recorder(nodes.domain_id)
+    log = directory / f"vessel{label}.npz"
+    window = ["--attack-from", "1", "--attack-until", str(ATTACK_DURATION_S - 1)] \
+        if attack else []
+    attacker = subprocess.Popen(
+        [sys.executable, str(REPO / "test" / "udp_attacker.py"),
+         "--vessel-side", str(attacker_vessel_side), "--bridge-side", str(attacker_bridge_side),
+         "--vessel", f"127.0.0.1:{vessel_port}", "--bridge", f"127.0.0.1:{bridge_port}",
+         "--key-id", str(keys.signing.key_id), *window], cwd=REPO,
+        env={**os.environ, "PYTHONPATH": str(REPO)}, stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        ready, _, _ = select.select([attacker.stdout], [], [], 30)
+        assert ready and attacker.stdout.readline() == "attacker: ready\n"
+        start_time = start_controller_side(nodes, colcon_install, directory, "ast_tde",
+                                           bridge_port, attacker_bridge_side, "ned_frd",
+                                           directory / "vessel.key", label)
+        recorder.wait_for_publishers("wrench", 1, timeout=40)
+        recorder.wait_for_publishers("odom", 1, timeout=40)
+        time.sleep(max(0.0, start_time - time.time()))
+        nodes.start(f"vessel{label}", "fake_vessel", "--bind", f"127.0.0.1:{vessel_port}",
+                    "--bridge", f"127.0.0.1:{attacker_vessel_side}", "--state-rate",
+                    str(STATE_RATE_HZ), "--duration", str(ATTACK_DURATION_S), "--log", str(log), "--summary",
+                    "--key-file", str(directory / "vessel.key"))
+        assert nodes.wait(f"vessel{label}", timeout=90) == 0, nodes.log(f"vessel{label}")
+        time.sleep(1.5)
+        _, bridge = bridge_status(recorder)
+        attacker.send_signal(signal.SIGINT)
+        stdout, stderr = attacker.communicate(timeout=30)
+    finally:
+        recorder.close()
+        with contextlib.suppress(ProcessLookupError):
+            attacker.kill()
+        attacker.wait(timeout=30)
+        for name in ("vessel", "controller", "reference", "bridge"):
+            if f"{name}{label}" in nodes.procs:
+                nodes.stop(f"{name}{label}")
+    assert attacker.returncode == 0, stderr
+    return {"odometry": recorder.messages["odom"], "wrenches": recorder.messages["wrench"],
+            "bridge": bridge, "vessel": json.loads(nodes.log(f"vessel{label}").splitlines()[-1]),
+            "log": np.load(log), "attacker": json.loads(stdout.splitlines()[-1]),
+            "start_time": start_time}
+
+
+def _rms(run):
+    """RMS x, y [m] and yaw [rad] errors over 20-35 s, past the transient."""
+    return np.sqrt(np.mean(tracking_errors(run["odometry"], run["start_time"], 20.0) ** 2,
+                           axis=0))
+
+
+def test_a_man_in_the_middle_can_neither_command_nor_deceive_and_is_counted(
+        nodes, colcon_install, tmp_path, vessel_keys):
+    """Forged, unsigned, unknown-key, replayed and bit-flipped datagrams at 20 Hz each, to both
+    ends, from an attacker that forwards the genuine traffic (so it is each end's peer)."""
+    key_file, keys = vessel_keys
+    (tmp_path / "vessel.key").write_bytes(key_file.read_bytes())
+    (tmp_path / "vessel.key").chmod(0o600)
+    baseline = _run_through_attacker(nodes, colcon_install, tmp_path, keys, False, "_plain")
+    attacked = _run_through_attacker(nodes, colcon_install, tmp_path, keys, True, "_attacked")
+    to_bridge, to_vessel = attacked["attacker"]["to_bridge"], attacked["attacker"]["to_vessel"]
+    bridge, vessel = attacked["bridge"], attacked["vessel"]
+    # About 33 s x 20 Hz of each attack, each way.
+    assert all(to_bridge[attack] > 600 and to_vessel[attack] > 600 for attack in ATTACKS), \
+        json.dumps(attacked["attacker"])
+    # Every one refused and counted by its reason; replays at least (none of the genuine).
+    for attack in ("forged", "unsigned", "unknown_key", "bit_flipped"):
+        assert int(bridge[f"link_{attack}"]) == to_bridge[attack], (attack, bridge)
+        assert vessel["rejected"][attack] == to_vessel[attack], (attack, vessel)
+    assert int(bridge["link_replayed"]) >= to_bridge["replayed"]
+    assert vessel["rejected"]["replayed"] >= to_vessel["replayed"]
+    # Nothing but the genuine traffic accepted: every genuine STATE published, genuine
+    # COMMANDs applied (all but those still in flight when the vessel stopped: the
+    # controller runs a little behind on a loaded machine), no forged value anywhere.
+    assert int(bridge["link_accepted"]) == to_bridge["forwarded"]
+    assert int(bridge["odometry_published"]) == len(attacked["odometry"]) == \
+        to_bridge["forwarded_states"]
+    assert vessel["commands_accepted"] == vessel["commands_received"]
+    assert 0.95 * to_vessel["forwarded_commands"] < vessel["commands_received"] <= \
+        to_vessel["forwarded_commands"]
+    assert all(abs(o.pose.pose.position.x) < 100 for o in attacked["odometry"])
+    controller_wrenches = {wrench_vector(w) for w in attacked["wrenches"]}
+    applied = {tuple(tau) for tau in attacked["log"]["tau_body"].tolist() if any(tau)}
+    assert applied <= controller_wrenches
+    assert len(applied) > 0.6 * len(attacked["log"]["t_s"])
+    # The loop tracks as without the attacker: RMS errors over 12-25 s.
+    plain_rms, attacked_rms = _rms(baseline), _rms(attacked)
+    print(f"attacker test: RMS e x, y, psi over 20-35 s: plain {plain_rms}, attacked "
+          f"{attacked_rms}; sent to the bridge {to_bridge}, to the vessel {to_vessel}")
+    # Real time on a shared machine: the margin is for the runs' own spread (docs/vessel-bridge.md).
+    np.testing.assert_allclose(attacked_rms, plain_rms, rtol=0.25, atol=[0.05, 0.05, 0.03])
