@@ -380,8 +380,8 @@ def _run_through_attacker(nodes, colcon_install, directory, keys, attack, label)
         time.sleep(max(0.0, start_time - time.time()))
         nodes.start(f"vessel{label}", "fake_vessel", "--bind", f"127.0.0.1:{vessel_port}",
                     "--bridge", f"127.0.0.1:{attacker_vessel_side}", "--state-rate",
-                    str(STATE_RATE_HZ), "--duration", str(ATTACK_DURATION_S), "--log", str(log), "--summary",
-                    "--key-file", str(directory / "vessel.key"))
+                    str(STATE_RATE_HZ), "--duration", str(ATTACK_DURATION_S), "--log", str(log),
+                    "--summary", "--key-file", str(directory / "vessel.key"))
         assert nodes.wait(f"vessel{label}", timeout=90) == 0, nodes.log(f"vessel{label}")
         time.sleep(1.5)
         _, bridge = bridge_status(recorder)
@@ -446,5 +446,5 @@ def test_a_man_in_the_middle_can_neither_command_nor_deceive_and_is_counted(
     plain_rms, attacked_rms = _rms(baseline), _rms(attacked)
     print(f"attacker test: RMS e x, y, psi over 20-35 s: plain {plain_rms}, attacked "
           f"{attacked_rms}; sent to the bridge {to_bridge}, to the vessel {to_vessel}")
-    # Real time on a shared machine: the margin is for the runs' own spread (docs/vessel-bridge.md).
+    # Real time on a shared machine: the margin is the runs' own spread (docs/vessel-bridge.md).
     np.testing.assert_allclose(attacked_rms, plain_rms, rtol=0.25, atol=[0.05, 0.05, 0.03])
