@@ -27,6 +27,9 @@ vessel_bridge:
     vessel_frames: ned_frd      # or enu_flu (REP 103), converted by the bridge
     link_timeout: 0.5           # [s], at least two heartbeat periods
     heartbeat_period: 0.2       # [s]
+    key_file: ""                # REQUIRED: the link's key file (mode 0600), the vessel's copy
+                                # of the same; make one: python -m mass_control.bridge.keys new
+    allow_unauthenticated: false  # true only on a bench: unsigned protocol v1, warned
 reference:
   ros__parameters:
     use_sim_time: false
