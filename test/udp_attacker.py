@@ -17,6 +17,7 @@ direction and reason.
 from __future__ import annotations
 
 import argparse
+import bisect
 import json
 import random
 import select
@@ -40,6 +41,7 @@ FORGED_STATE = State(4321.0, -4321.0, 1.0, 9.0, 9.0, 1.0)
 FORGED_COMMAND = Command(4321.0, -4321.0, 432.1)
 ATTACKS = ("forged", "unsigned", "unknown_key", "replayed", "bit_flipped")
 REPLAY_AGE_NS = 100_000_000
+KEPT = 500  # genuine datagrams kept for replay, per direction
 
 
 def _address(text: str) -> tuple[str, int]:
@@ -54,7 +56,8 @@ class Direction:
     def __init__(self, inbound: socket.socket, outbound: socket.socket,
                  target: tuple[str, int], forge: Callable[[Signer | None], bytes]) -> None:
         self.inbound, self.outbound, self.target, self.forge = inbound, outbound, target, forge
-        self.seen: list[tuple[int, bytes]] = []  # (arrival ns, genuine datagram)
+        self.arrivals: list[int] = []  # monotonic ns of each genuine datagram in ``seen``
+        self.seen: list[bytes] = []
         self.counts = {"forwarded": 0, "forwarded_states": 0, "forwarded_commands": 0,
                        **dict.fromkeys(ATTACKS, 0)}
 
@@ -66,8 +69,10 @@ class Direction:
             self.counts["forwarded_states"] += 1
         elif len(data) > 5 and data[5] == Kind.COMMAND:
             self.counts["forwarded_commands"] += 1
-        self.seen.append((time.monotonic_ns(), data))
-        del self.seen[:-2000]
+        self.arrivals.append(time.monotonic_ns())
+        self.seen.append(data)
+        if len(self.seen) > 2 * KEPT:
+            del self.arrivals[:-KEPT], self.seen[:-KEPT]
 
     def attack(self, reason: str, datagram: bytes | None) -> None:
         if datagram is None:
@@ -76,9 +81,10 @@ class Direction:
         self.counts[reason] += 1
 
     def old_genuine(self, rng: random.Random) -> bytes | None:
-        old = [data for arrival, data in self.seen
-               if time.monotonic_ns() - arrival >= REPLAY_AGE_NS]
-        return rng.choice(old) if old else None
+        """A genuine datagram forwarded at least REPLAY_AGE_NS ago (cheap: the attacker must
+        not delay what it forwards, or the comparison with a plain run measures that)."""
+        old = bisect.bisect_right(self.arrivals, time.monotonic_ns() - REPLAY_AGE_NS)
+        return self.seen[rng.randrange(old)] if old else None
 
 
 def _flip(datagram: bytes | None, rng: random.Random) -> bytes | None:
