@@ -259,7 +259,7 @@ def build_parser() -> argparse.ArgumentParser:
                         metavar="S", help="HEARTBEAT period [s] (default 0.2)")
     parser.add_argument("--link-timeout", type=_POSITIVE, default=0.5, metavar="S",
                         help="the bridge counts as gone after this long without a valid "
-                             "datagram; the next one resyncs the sequence (default 0.5)")
+                             "datagram; in v1 the next one resyncs the sequence (default 0.5)")
     parser.add_argument("--drop", type=_PROBABILITY, default=0.0, metavar="P",
                         help="drop each outgoing STATE with probability P")
     parser.add_argument("--reorder", type=_PROBABILITY, default=0.0, metavar="P",
