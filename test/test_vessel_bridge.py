@@ -352,11 +352,12 @@ STATE_RATE_HZ = 50
 ATTACKS = ("forged", "unsigned", "unknown_key", "replayed", "bit_flipped")
 
 
-def _run_through_attacker(nodes, colcon_install, directory, keys, attack, label):
+def _run_through_attacker(nodes, colcon_install, directory, vessel_keys, attack, label):
     """fake_vessel <-UDP-> attacker <-UDP-> vessel_bridge <-DDS-> controller, 35 s at 50 Hz
     (NED); the attacker attacks both ends from 1 s to 34 s after the vessel's first datagram,
     or only forwards. Returns odometry, wrenches, the bridge's last values, the vessel's summary and
     log, the attacker's counts and the trajectory's start time."""
+    key_file, keys = vessel_keys
     bridge_port, vessel_port, attacker_vessel_side, attacker_bridge_side = (
         free_port() for _ in range(4))
     recorder = loop_recorder(nodes.domain_id)
@@ -375,14 +376,14 @@ def _run_through_attacker(nodes, colcon_install, directory, keys, attack, label)
         assert ready and attacker.stdout.readline() == "attacker: ready\n"
         start_time = start_controller_side(nodes, colcon_install, directory, "ast_tde",
                                            bridge_port, attacker_bridge_side, "ned_frd",
-                                           directory / "vessel.key", label)
+                                           key_file, label)
         recorder.wait_for_publishers("wrench", 1, timeout=40)
         recorder.wait_for_publishers("odom", 1, timeout=40)
         time.sleep(max(0.0, start_time - time.time()))
         nodes.start(f"vessel{label}", "fake_vessel", "--bind", f"127.0.0.1:{vessel_port}",
                     "--bridge", f"127.0.0.1:{attacker_vessel_side}", "--state-rate",
                     str(STATE_RATE_HZ), "--duration", str(ATTACK_DURATION_S), "--log", str(log),
-                    "--summary", "--key-file", str(directory / "vessel.key"))
+                    "--summary", "--key-file", str(key_file))
         assert nodes.wait(f"vessel{label}", timeout=90) == 0, nodes.log(f"vessel{label}")
         time.sleep(1.5)
         _, bridge = bridge_status(recorder)
@@ -420,11 +421,10 @@ def test_a_man_in_the_middle_can_neither_command_nor_deceive_and_is_counted(
         nodes, colcon_install, tmp_path, vessel_keys):
     """Forged, unsigned, unknown-key, replayed and bit-flipped datagrams at 20 Hz each, to both
     ends, from an attacker that forwards the genuine traffic (so it is each end's peer)."""
-    key_file, keys = vessel_keys
-    (tmp_path / "vessel.key").write_bytes(key_file.read_bytes())
-    (tmp_path / "vessel.key").chmod(0o600)
-    baseline = _run_through_attacker(nodes, colcon_install, tmp_path, keys, False, "_plain")
-    attacked = _run_through_attacker(nodes, colcon_install, tmp_path, keys, True, "_attacked")
+    baseline = _run_through_attacker(nodes, colcon_install, tmp_path, vessel_keys, False,
+                                     "_plain")
+    attacked = _run_through_attacker(nodes, colcon_install, tmp_path, vessel_keys, True,
+                                     "_attacked")
     to_bridge, to_vessel = attacked["attacker"]["to_bridge"], attacked["attacker"]["to_vessel"]
     bridge, vessel = attacked["bridge"], attacked["vessel"]
     # About 33 s x 20 Hz of each attack, each way.
