@@ -22,6 +22,7 @@ import numpy as np
 
 from mass_sim.environment.realization import SERIES, Realization, realize
 from mass_sim.environment.sea_state import LEVELS
+from mass_sim.interrupt import interruptible
 from mass_sim.validation import ConfigurationError, finite_float
 
 
@@ -57,6 +58,7 @@ def write_csv(path: Path, realization: Realization) -> None:
                comments="", fmt="%.17g")
 
 
+@interruptible("environment")
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point; returns the process exit code."""
     args = _parser().parse_args(argv)

@@ -30,6 +30,7 @@ from mass_control.analysis.tables import comparison_table
 from mass_control.bag.reader import BagError
 from mass_control.bag.run import BagRun, MissingTopicsError, read_bag_run
 from mass_sim.environment.settings import EnvironmentSettings
+from mass_sim.interrupt import interruptible
 from mass_sim.timing import NANOSECONDS
 
 DEFAULT_PRESET = "bag"
@@ -86,6 +87,7 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+@interruptible("evaluate")
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point; returns the process exit code."""
     args = _parser().parse_args(argv)

@@ -26,6 +26,7 @@ from mass_control.laws.registry import law_title
 from mass_control.offline.closed_loop import ClosedLoopRun
 from mass_control.scenario import Scenario, load_scenario
 from mass_control.simulate import simulate_law
+from mass_sim.interrupt import interruptible
 
 PRESETS = ("paper", "paper_literal")
 DEFAULT_DOCS = Path(__file__).resolve().parents[1] / "docs"
@@ -191,6 +192,7 @@ def write_reproduction(docs: Path) -> Path:
     return page
 
 
+@interruptible("reproduce")
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point."""
     parser = argparse.ArgumentParser(prog="reproduce", description=__doc__.splitlines()[0])

@@ -20,7 +20,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import signal
 import sys
 import time
 from pathlib import Path
@@ -34,6 +33,7 @@ from mass_control.ros.progress import progress_bar, show
 from mass_control.ros.run_monitor import SilMonitor
 from mass_control.scenario import add_override_arguments, load_scenario, override_values
 from mass_sim.config_files import available
+from mass_sim.interrupt import interruptible
 from mass_sim.validation import ConfigurationError
 
 STARTUP_TIMEOUT_S = 60.0
@@ -132,10 +132,7 @@ def plant_override_arguments(args: argparse.Namespace) -> list[str]:
             for argument in ("-p", f"{name}:={value}")]
 
 
-def _interrupt(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt
-
-
+@interruptible("sil", "interrupted; every process stopped, bags finalized")
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``sil``."""
     args = _parser().parse_args(argv)
@@ -157,12 +154,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"sil: error: {args.out} already holds bags for {taken}; choose another --out",
               file=sys.stderr)
         return 2
-    signal.signal(signal.SIGTERM, _interrupt)
     try:
         bags = [run_law(law, index, args) for index, law in enumerate(laws)]
-    except KeyboardInterrupt:
-        print("\nsil: interrupted; every process stopped, bags finalized", file=sys.stderr)
-        return 130
     except (RuntimeError, TimeoutError) as error:
         print(f"sil: error: {error}", file=sys.stderr)
         return 1

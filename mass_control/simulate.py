@@ -28,6 +28,7 @@ from mass_control.scenario import (
     override_values,
     scenario_names,
 )
+from mass_sim.interrupt import interruptible
 from mass_sim.validation import ConfigurationError, finite_float
 
 
@@ -66,6 +67,7 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+@interruptible("simulate")
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point; returns the process exit code."""
     args = _parser().parse_args(argv)

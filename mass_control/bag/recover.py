@@ -61,6 +61,7 @@ from mcap.records import (
 from mass_control.bag import mcap_scan, metadata_file
 from mass_control.bag.reader import BagError, BagReader
 from mass_control.bag.writer import COMPRESSIONS, BagWriter, bag_file_name, parse_qos_profiles
+from mass_sim.interrupt import interruptible
 
 EXIT_OK = 0
 EXIT_ERROR = 2
@@ -430,6 +431,7 @@ def recover(directory: Path | str, compression: str = "keep") -> RecoveryReport:
     return report
 
 
+@interruptible("recover")
 def main(argv: list[str] | None = None) -> int:
     """``python -m mass_control.bag.recover DIR``: rebuild a damaged recording in place."""
     parser = argparse.ArgumentParser(

@@ -46,7 +46,7 @@ from mass_control.messages.cdr import (
     encode_wrench,
 )
 from mass_control.messages.diagnostics import ERROR, OK, WARN, diagnostic_array
-from mass_control.ros.node_main import run_node
+from mass_control.ros.node_main import POLL_PERIOD_S, run_node, running
 from mass_control.ros.parameters import (
     ParameterSpec,
     declare_parameters,
@@ -220,7 +220,7 @@ class PlantNode(Node):
         deadline = time.monotonic() + timeout_s
         while self.hold.stamp_ns != stamp_ns:
             remaining = deadline - time.monotonic()
-            if remaining <= 0.0 or not self.context.ok():
+            if remaining <= 0.0 or not running(self):
                 return False
             self._waiter.wait([self.wrench_subscription], int(min(remaining, 0.1) * NANOSECONDS))
             self.take_wrenches(stamp_ns)
@@ -259,16 +259,16 @@ class PlantNode(Node):
         steps = self.last_step()
         report_every = max(1, round(1.0 / self.dt_s))
         step = 0
-        while self.context.ok() and (steps is None or step < steps):
+        while running(self) and (steps is None or step < steps):
             stamp_ns = step * self.dt_ns
             if not self.publish_sample(step, stamp_ns):
                 break
             if step == 0:
                 if not self._wait_for_first_wrench():
-                    return 0 if not self.context.ok() else 1
+                    return 0 if not running(self) else 1
             elif self.is_sampled(step) and not self.wait_for_wrench(
                     stamp_ns, self.params["lockstep_timeout"]):
-                if not self.context.ok():
+                if not running(self):
                     break
                 self.counters["lockstep_timeouts"] += 1
                 self.get_logger().warning(f"lockstep: no wrench for t = {stamp_ns} ns within "
@@ -284,7 +284,7 @@ class PlantNode(Node):
         """Re-publish the first sample until the controller answers it (discovery, activation)."""
         give_up = time.monotonic() + self.params["startup_timeout"]
         while not self.wait_for_wrench(0, 0.2):
-            if not self.context.ok():
+            if not running(self):
                 return False
             if time.monotonic() > give_up:
                 self.get_logger().error(f"lockstep: no wrench answered the first odometry within "
@@ -300,11 +300,11 @@ class PlantNode(Node):
         sample published before it would be lost to it (volatile)."""
         wanted = self.params["wait_for_subscribers"]
         while (self.odom_publisher.get_subscription_count() < wanted
-               and self.context.ok() and time.monotonic() < give_up):
+               and running(self) and time.monotonic() < give_up):
             self.executor_for_services.spin_once(timeout_sec=0.05)
         if wanted:
             settle = time.monotonic() + MATCH_SETTLE_S
-            while self.context.ok() and time.monotonic() < settle:
+            while running(self) and time.monotonic() < settle:
                 self.executor_for_services.spin_once(timeout_sec=0.05)
 
     def run_realtime(self) -> int:
@@ -316,7 +316,7 @@ class PlantNode(Node):
         report_every = max(1, round(1.0 / self.dt_s))
         started = time.monotonic_ns()
         step = 0
-        while self.context.ok() and (steps is None or step < steps):
+        while running(self) and (steps is None or step < steps):
             stamp_ns = start_ns + step * self.dt_ns
             if not self.publish_sample(step, stamp_ns):
                 break
@@ -339,7 +339,9 @@ class PlantNode(Node):
         now_ns = self.get_clock().now().nanoseconds
         if start_ns == 0:
             return now_ns
-        time.sleep(max(0.0, (start_ns - now_ns) / NANOSECONDS))
+        wake = time.monotonic() + (start_ns - now_ns) / NANOSECONDS
+        while running(self) and time.monotonic() < wake:  # a Ctrl-C does not wait for it
+            time.sleep(max(0.0, min(POLL_PERIOD_S, wake - time.monotonic())))
         return start_ns
 
     def _request_realtime_priority(self) -> None:

@@ -25,7 +25,6 @@ one ``summary {json}`` line logged (received/written per topic), exit code 0.
 from __future__ import annotations
 
 import json
-import signal
 import sys
 import time
 from dataclasses import dataclass
@@ -45,7 +44,7 @@ from mass_control.bag.msg_definitions import DefinitionNotFoundError
 from mass_control.bag.writer import COMPRESSIONS, BagWriter, qos_profile
 from mass_control.messages.classes import UnknownMessageTypeError, message_class
 from mass_control.messages.diagnostics import OK, WARN, diagnostic_array
-from mass_control.ros.node_main import run_node
+from mass_control.ros.node_main import run_node, running
 from mass_control.ros.parameters import ParameterSpec, declare_parameters
 from mass_control.ros.wait_loop import SubscriptionWaiter, take_raw
 from mass_sim.timing import NANOSECONDS
@@ -331,35 +330,26 @@ def _record(node: RecorderNode) -> None:
     now = time.monotonic_ns()
     next_flush, next_discovery = now + flush_ns, now
     next_service = next_report = now
-    while node.context.ok():
-        try:
-            now = time.monotonic_ns()
-            if now >= next_discovery:
-                node.discover()
-                next_discovery = now + discovery_ns
-            timeout = min(next_flush, next_discovery, next_service) - time.monotonic_ns()
-            waiter.wait([topic.subscription for topic in node.topics.values()], timeout)
-            taken = node.take_all()
-            now = time.monotonic_ns()
-            if now >= next_flush:
-                node.writer.flush()
-                next_flush = now + flush_ns
-            if now >= next_service:
-                executor.spin_once(timeout_sec=0.0)
-                next_service = now + round(SERVICE_PERIOD_S * NANOSECONDS)
-            if now >= next_report:
-                node.report()
-                next_report = now + round(REPORT_PERIOD_S * NANOSECONDS)
-            if taken:
-                time.sleep(BATCH_S)
-        except OSError:
-            raise
-        except Exception:
-            # A signal shuts the context down at any point of the loop; rcl calls made
-            # after that (wait set, executor, publish) raise. That is the normal way out.
-            if node.context.ok():
-                raise
-            return
+    while running(node):
+        now = time.monotonic_ns()
+        if now >= next_discovery:
+            node.discover()
+            next_discovery = now + discovery_ns
+        timeout = min(next_flush, next_discovery, next_service) - time.monotonic_ns()
+        waiter.wait([topic.subscription for topic in node.topics.values()], timeout)
+        taken = node.take_all()
+        now = time.monotonic_ns()
+        if now >= next_flush:
+            node.writer.flush()
+            next_flush = now + flush_ns
+        if now >= next_service:
+            executor.spin_once(timeout_sec=0.0)
+            next_service = now + round(SERVICE_PERIOD_S * NANOSECONDS)
+        if now >= next_report:
+            node.report()
+            next_report = now + round(REPORT_PERIOD_S * NANOSECONDS)
+        if taken:
+            time.sleep(BATCH_S)
 
 
 def _close(node: RecorderNode, drain: bool) -> int:
@@ -367,7 +357,7 @@ def _close(node: RecorderNode, drain: bool) -> int:
     if drain:
         try:
             node.take_all()
-        except Exception as error:  # after shutdown rcl may refuse; the bag must still close
+        except Exception as error:  # rcl may refuse (an external shutdown); close the bag anyway
             node.get_logger().warning(f"final take failed: {error}")
     try:
         summary = node.finish()
@@ -381,10 +371,6 @@ def _close(node: RecorderNode, drain: bool) -> int:
 
 def main() -> int:
     """Entry point of the ``recorder`` executable."""
-    # rclpy's SIGINT handler shuts the context down and then calls the Python handler; a
-    # quiet one here means no KeyboardInterrupt in the middle of a write: the loop sees
-    # context.ok() turn false (SIGTERM works the same way) and closes the bag cleanly.
-    signal.signal(signal.SIGINT, lambda signum, frame: None)
     return run_node("recorder", RecorderNode, spin_recorder)
 
 

@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import signal
 import sys
 import time
 from collections.abc import Iterator, Sequence
@@ -44,10 +43,11 @@ from mass_control.bag.reader import (
 )
 from mass_control.messages.classes import UnknownMessageTypeError, message_class
 from mass_control.ros.progress import progress_bar, show
+from mass_sim.interrupt import interruptible
 from mass_sim.timing import NANOSECONDS
 
 PROG = "replay"
-EXIT_OK, EXIT_BAG_ERROR, EXIT_USAGE, EXIT_INTERRUPTED = 0, 2, 2, 130
+EXIT_OK, EXIT_BAG_ERROR, EXIT_USAGE = 0, 2, 2
 DEFAULT_DEPTH = 10
 CLOCK_PERIOD_S = 0.01  # 100 Hz
 
@@ -330,10 +330,6 @@ def _check_args(args: argparse.Namespace) -> None:
         raise ReplayError(f"--wait-timeout must be >= 0, got {args.wait_timeout}", EXIT_USAGE)
 
 
-def _terminate(signum: int, frame: Any) -> None:
-    raise SystemExit(EXIT_OK)
-
-
 def run(args: argparse.Namespace) -> int:
     import rclpy
     from rclpy.signals import SignalHandlerOptions
@@ -353,7 +349,8 @@ def run(args: argparse.Namespace) -> int:
             raise ReplayError(f"{args.bag}: no messages to replay")
         for plan in plans:  # every type importable before anything starts
             installed_class(plan.msgtype)
-        # Python's own SIGINT handling (KeyboardInterrupt): nothing here spins an executor.
+        # main's handlers (KeyboardInterrupt, mass_sim.interrupt): nothing here spins an
+        # executor.
         rclpy.init(args=["--ros-args"], signal_handler_options=SignalHandlerOptions.NO)
         player = None
         try:
@@ -380,22 +377,14 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+@interruptible(PROG, sigterm_code=EXIT_OK)
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    previous = signal.signal(signal.SIGTERM, _terminate)
-    # Ctrl-C -> KeyboardInterrupt, even if started with SIGINT ignored (a shell's `&`)
-    previous_int = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         return run(args)
     except (ReplayError, BagError) as error:
         print(f"{PROG}: error: {error}", file=sys.stderr)
         return error.code if isinstance(error, ReplayError) else EXIT_BAG_ERROR
-    except KeyboardInterrupt:
-        print(f"\n{PROG}: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-        signal.signal(signal.SIGINT, previous_int)
 
 
 if __name__ == "__main__":

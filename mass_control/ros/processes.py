@@ -17,6 +17,8 @@ import sys
 from pathlib import Path
 from typing import IO
 
+from mass_sim.interrupt import STOP_SIGNALS
+
 MODULES = {
     "plant": "mass_control.nodes.plant",
     "controller": "mass_control.nodes.controller",
@@ -45,10 +47,12 @@ def isolated_environment(domain_id: int) -> dict[str, str]:
 PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
 
-def _interrupt_when_parent_dies() -> None:
-    """In the child, before exec: SIGINT it (a clean node shutdown) if the process that
-    started it dies, so that a killed ``sil`` leaves no node behind (Linux; elsewhere the
-    caller's own stop is all there is)."""
+def _prepare_child() -> None:
+    """In the child, before exec: take the stop signals again (the parent blocks them while
+    it starts a child), and SIGINT it (a clean node shutdown) if the process that started it
+    dies, so that a killed ``sil`` leaves no node behind (Linux; elsewhere the caller's own
+    stop is all there is)."""
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
     try:
         libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
         libc.prctl(PR_SET_PDEATHSIG, signal.SIGINT)
@@ -82,10 +86,16 @@ class NodeGroup:
         self.log_dir.mkdir(parents=True, exist_ok=True)
         log = open(self.log_dir / f"{label}.log", "w")  # noqa: SIM115 (closed in stop())
         command = [*node_command(executable), "--ros-args", *ros_args]
-        process = subprocess.Popen(command, env=self.env, stdout=log, stderr=subprocess.STDOUT,
-                                   stdin=subprocess.DEVNULL,
-                                   preexec_fn=_interrupt_when_parent_dies)
-        self.processes[label], self._logs[label] = process, log
+        # A Ctrl-C while Popen runs would leave a started child that stop_all() does not
+        # know: the signal waits until the child is in self.processes.
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+        try:
+            process = subprocess.Popen(command, env=self.env, stdout=log,
+                                       stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                       preexec_fn=_prepare_child)
+            self.processes[label], self._logs[label] = process, log
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         return process
 
     def log(self, label: str) -> str:

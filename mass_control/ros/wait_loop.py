@@ -3,9 +3,10 @@
 rclpy's executors rebuild a wait set of every service, timer and QoS event of a node on each
 spin (about 0.85 ms here, measured with cProfile), which caps a loop near 1 kHz; the
 EventsExecutor delivered no message at all with these wheels (docs/nodes.md). So the hot
-subscriptions get a wait set of their own (:class:`SubscriptionWaiter`, which Ctrl-C also
-wakes) and their raw messages are taken directly; services, timers and parameters are served
-by a plain executor at a slower pace.
+subscriptions get a wait set of their own (:class:`SubscriptionWaiter`) and their raw
+messages are taken directly; services, timers and parameters are served by a plain executor
+at a slower pace. A stop signal is seen when a wait ends: callers wait at most
+``node_main.POLL_PERIOD_S`` at a time.
 """
 
 from __future__ import annotations
@@ -16,31 +17,29 @@ from collections.abc import Callable, Iterator, Sequence
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
-from rclpy.signals import SignalHandlerGuardCondition
 from rclpy.subscription import Subscription
 
+from mass_control.ros.node_main import running
 from mass_sim.timing import NANOSECONDS
 
 
 class SubscriptionWaiter:
-    """Blocks until one of some subscriptions has data, a signal arrives, or a timeout."""
+    """Blocks until one of some subscriptions has data, or a timeout."""
 
     def __init__(self, node: Node) -> None:
         self._context = node.context
-        self._interrupt = SignalHandlerGuardCondition(node.context)
         self._wait_set = None
         self._capacity = -1
 
     def wait(self, subscriptions: Sequence[Subscription], timeout_ns: int) -> None:
         """Wait up to ``timeout_ns`` [ns] (>= 0) for any of ``subscriptions``."""
         if len(subscriptions) != self._capacity:
-            self._wait_set = _rclpy.WaitSet(len(subscriptions), 1, 0, 0, 0, 0,
+            self._wait_set = _rclpy.WaitSet(len(subscriptions), 0, 0, 0, 0, 0,
                                             self._context.handle)
             self._capacity = len(subscriptions)
         self._wait_set.clear_entities()
         for subscription in subscriptions:
             self._wait_set.add_subscription(subscription.handle)
-        self._wait_set.add_guard_condition(self._interrupt.handle)
         self._wait_set.wait(max(timeout_ns, 0))
 
 
@@ -68,7 +67,7 @@ def spin_hot_subscription(node: Node, subscription: Callable[[], Subscription | 
     executor.add_node(node)
     waiter = SubscriptionWaiter(node)
     next_service_ns = 0
-    while node.context.ok():
+    while running(node):
         hot = subscription()
         if hot is None:
             executor.spin_once(timeout_sec=service_period_ns / NANOSECONDS)
@@ -76,7 +75,7 @@ def spin_hot_subscription(node: Node, subscription: Callable[[], Subscription | 
         waiter.wait([hot], wait_ns)
         for data, _ in take_raw(hot):
             handle(data)
-            if not node.context.ok():
+            if not running(node):
                 break
         now_ns = time.monotonic_ns()
         if after_wake is not None:
