@@ -23,8 +23,10 @@ from bag_damage import (
 )
 from ros_harness import REPO, child_env
 
+from mass_control.bag import recover as recover_module
 from mass_control.bag.reader import BagError, BagReader
 from mass_control.bag.recover import RecoveryError, recover
+from mass_control.bag.writer import BagWriter
 
 SIL_S = 5.0
 
@@ -210,3 +212,31 @@ def test_nothing_recoverable_is_one_line_exit_2(tmp_path):
     assert result.returncode == 2 and "Traceback" not in result.stderr
     assert result.stderr.count("\n") == 1 and "recover: error: " in result.stderr
     assert (bag / "junk_0.mcap").exists(), "a file with nothing to keep is left as it was"
+
+
+def test_a_recovery_interrupted_while_writing_is_done_again_from_the_damaged_file(
+        sil_bag, tmp_path, monkeypatch):
+    """Ctrl-C during the rebuild leaves the file as found (``*.mcap.damaged``) and no partial
+    rebuild: that one, closed by the writer, read as a complete bag of fewer messages, and
+    the next run answered "bag is complete, nothing to recover" (2026-12-15)."""
+    original, sil_layout, _ = sil_bag
+    bag = damaged_copy(original, tmp_path / "bag", mcap_file(original).read_bytes()[:-2000])
+
+    class InterruptedWriter(BagWriter):
+        """Ctrl-C after the first 1000 messages of the rebuild."""
+
+        def write(self, *args, **kwargs):
+            if self.message_count == 1000:
+                raise KeyboardInterrupt
+            return super().write(*args, **kwargs)
+
+    with monkeypatch.context() as patch:
+        patch.setattr(recover_module, "BagWriter", InterruptedWriter)
+        with pytest.raises(KeyboardInterrupt):
+            recover(bag)
+    assert [p.name for p in bag.iterdir()] == [mcap_file(original).name + ".damaged"]
+    report = recover(bag)
+    assert not report.already_complete
+    assert report.messages == sil_layout.total and report.messages_lost == 0
+    with BagReader(bag) as reader:
+        assert sum(1 for _ in reader.messages()) == sil_layout.total

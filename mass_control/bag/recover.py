@@ -423,6 +423,13 @@ def recover(directory: Path | str, compression: str = "keep") -> RecoveryReport:
     try:
         with mcap_scan.mapped(source) as data:
             _write(data, survey, report, writer)
+    except KeyboardInterrupt:
+        # Ctrl-C: what was rebuilt so far would read as a complete bag and the next run
+        # would keep it; without it, the next run starts again from the .damaged file.
+        writer.close()
+        rebuilt.unlink(missing_ok=True)
+        (directory / metadata_file.FILE_NAME).unlink(missing_ok=True)
+        raise
     finally:
         writer.close()
     report.rebuilt = rebuilt
