@@ -2,8 +2,8 @@
 
 A node is started as the installed executable next to the running one when there is one
 (``<prefix>/lib/mass_control/<exe>``, as ``ros2 run`` would), else as ``python -m <module>``.
-Each process logs to a file; stopping sends SIGINT, then SIGKILL after a grace period
-(rclpy processes may ignore SIGTERM while not spinning).
+Each process logs to a file; stopping sends SIGINT (a node ignores it if a terminal's Ctrl-C
+already stopped it: docs/nodes.md, "Stopping"), then SIGKILL after a grace period.
 """
 
 from __future__ import annotations
