@@ -32,7 +32,11 @@ class SubscriptionWaiter:
         self._capacity = -1
 
     def wait(self, subscriptions: Sequence[Subscription], timeout_ns: int) -> None:
-        """Wait up to ``timeout_ns`` [ns] (>= 0) for any of ``subscriptions``."""
+        """Wait up to ``timeout_ns`` [ns] (>= 0) for any of ``subscriptions``; with none (a
+        recorder that has not discovered its topics yet), sleep (rcl refuses an empty set)."""
+        if not subscriptions:
+            time.sleep(max(timeout_ns, 0) / NANOSECONDS)
+            return
         if len(subscriptions) != self._capacity:
             self._wait_set = _rclpy.WaitSet(len(subscriptions), 0, 0, 0, 0, 0,
                                             self._context.handle)
