@@ -140,21 +140,6 @@ class Case:
         return bool(caught & SIGTERM_BIT) or cpu_s >= MAIN_CPU_S
 
 
-def _hooked_bridge_parameters() -> list[str]:
-    """``-p allow_unauthenticated:=true`` once vessel_bridge has that parameter (the
-    authenticated protocol being written beside this), else nothing."""
-    from mass_control.nodes.vessel_bridge import BRIDGE_PARAMETERS
-    names = {spec.name for spec in BRIDGE_PARAMETERS}
-    return ["-p", "allow_unauthenticated:=true"] if "allow_unauthenticated" in names else []
-
-
-def _hooked_fake_vessel_options() -> list[str]:
-    """``--allow-unauthenticated`` once fake_vessel accepts it, else nothing."""
-    from mass_control.bridge.fake_vessel import build_parser
-    options = build_parser()._option_string_actions
-    return ["--allow-unauthenticated"] if "--allow-unauthenticated" in options else []
-
-
 def _installed(name: str) -> Callable[..., list[str]]:
     def argv(inputs: dict, *args: str) -> list[str]:
         return [str(executable(inputs["install"], name)), *args]
@@ -195,9 +180,9 @@ CASES = [
     _node_case("frame_adapter", lambda w, i: []),
     _node_case("vessel_bridge", lambda w, i: ["--ros-args", "-p",
                                               f"bind_port:={free_udp_port()}",
-                                              *_hooked_bridge_parameters()]),
+                                              "-p", "allow_unauthenticated:=true"]),
     _node_case("fake_vessel", lambda w, i: ["--bridge", f"127.0.0.1:{free_udp_port()}",
-                                            *_hooked_fake_vessel_options()],
+                                            "--allow-unauthenticated"],
                ready="out:listening on"),
     Case("replay", lambda w, i: _installed("replay")(i, str(TALKER), "--loop", "--wait", "0"),
          True, "out:subscriber(s)", 130),
@@ -299,15 +284,7 @@ def stopped(inputs, tmp_path_factory):
 def _params():
     for case in CASES:
         for times in (1, 2):
-            marks = []
-            if case.name == "fake_vessel" and times == 2:
-                marks.append(pytest.mark.xfail(
-                    reason="fake_vessel puts the default SIGINT handler back after its loop, "
-                           "so a second SIGINT kills it (-2); the fix, "
-                           "mass_sim.interrupt.on_first_signal in bridge/fake_vessel.py, "
-                           "belongs to the bridge rewrite", strict=False))
-            yield pytest.param(case, times, id=f"{case.name}-{'once' if times == 1 else 'twice'}",
-                               marks=marks)
+            yield pytest.param(case, times, id=f"{case.name}-{'once' if times == 1 else 'twice'}")
 
 
 @pytest.mark.parametrize(("case", "times"), list(_params()))
