@@ -78,6 +78,7 @@ setup(
             'vessel_bridge = mass_control.nodes.vessel_bridge:main',
             'fake_vessel = mass_control.bridge.fake_vessel:main',
             'frame_adapter = mass_control.nodes.frame_adapter:main',
+            'campaign = mass_control.campaign.__main__:main',
         ],
     },
 )

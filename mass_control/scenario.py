@@ -92,11 +92,17 @@ def with_overrides(document: Mapping[str, Any], overrides: Mapping[str, Any]) ->
     """A copy of a scenario document with the :data:`OVERRIDES` in ``overrides`` applied
     (None values are left out); an unknown override name is a ConfigurationError."""
     require_keys(overrides, tuple(OVERRIDES), "scenario overrides")
+    return with_settings(document, {".".join(OVERRIDES[name]): value
+                                    for name, value in overrides.items() if value is not None})
+
+
+def with_settings(document: Mapping[str, Any], settings: Mapping[str, Any]) -> dict:
+    """A copy of a scenario document with each dotted key path of ``settings`` (e.g.
+    ``"control.law_overrides.cst.k1"``) set to its value; missing sections are created, and
+    :func:`load_scenario` then refuses any key that the scenario does not know."""
     result = copy.deepcopy(dict(document))
-    for name, value in overrides.items():
-        if value is None:
-            continue
-        *parents, key = OVERRIDES[name]
+    for path, value in settings.items():
+        *parents, key = path.split(".")
         section = result
         for parent in parents:
             section = section.setdefault(parent, {})
@@ -135,11 +141,13 @@ class Scenario:
         return make_law(law, chosen, self.plant.nominal_model())
 
 
-def load_scenario(name: str, overrides: Mapping[str, Any] | None = None) -> Scenario:
+def load_scenario(name: str, overrides: Mapping[str, Any] | None = None,
+                  settings: Mapping[str, Any] | None = None) -> Scenario:
     """Load ``config/scenarios/<name>.yaml`` (or a path to such a file) with ``overrides``
-    (:data:`OVERRIDES`) applied, and validate it."""
+    (:data:`OVERRIDES`) and then ``settings`` (:func:`with_settings`) applied, and validate it."""
     path = config_file("scenarios", name)
-    document = with_overrides(load_yaml_mapping(path), overrides or {})
+    document = with_settings(with_overrides(load_yaml_mapping(path), overrides or {}),
+                             settings or {})
     where = path.stem
     require_keys(document, ("description", "plant", "control", "run", "environment",
                             "sensors"), where)

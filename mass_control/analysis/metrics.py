@@ -110,6 +110,16 @@ def run_metrics(series: RunSeries, bands: SettlingBands | None = None,
     }
 
 
+def saturation_shares(series: RunSeries, max_abs: Sequence[float],
+                      tolerance: float = 1e-9) -> dict:
+    """Share of the samples whose body wrench tau = J^T U is at its saturation ``max_abs``
+    [N, N, N m] (within ``tolerance`` relative), per body axis and on ``any`` axis."""
+    at_limit = np.abs(series.to_body(series.u_earth)) >= np.asarray(max_abs) * (1.0 - tolerance)
+    if not len(at_limit):
+        return {**per_axis([0.0] * 3, BODY_AXES), "any": 0.0}
+    return {**per_axis(at_limit.mean(axis=0), BODY_AXES), "any": float(at_limit.any(axis=1).mean())}
+
+
 METRIC_KEYS = ("effort_eq32", "effort_eq32_body", "mean_abs_u", "mean_abs_e",
                "mean_abs_tau_body", "mean_abs_e_body", "rms_error_after_10s",
                "max_abs_error_after_10s", "max_abs_u", "chattering", "overshoot",

@@ -1,0 +1,151 @@
+"""``python -m mass_control.campaign``: run a campaign spec on Dask, or re-make its report.
+
+    python -m mass_control.campaign run SPEC.yaml --out DIR [--scheduler tcp://HOST:8786]
+        [--workers N] [--no-progress]
+    python -m mass_control.campaign report DIR
+
+``run`` starts a local Dask cluster (one single-threaded worker process per core) unless
+``--scheduler`` names a running one, skips the chunks already in DIR, and writes
+``DIR/results.parquet``, ``DIR/summary.json`` and ``DIR/report/``. Exit codes: 0 done,
+1 a failure while running, 2 bad input, 130 interrupted (Ctrl-C; run again to resume).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import logging
+import os
+import shlex
+import signal
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+from types import FrameType
+
+from distributed import Client, LocalCluster
+
+from mass_control.campaign.engine import ScalarEngine
+from mass_control.campaign.report import write_report
+from mass_control.campaign.results import RESULTS, read_results
+from mass_control.campaign.runner import (
+    CAMPAIGN_FILE,
+    CampaignError,
+    check_spec,
+    run_campaign,
+)
+from mass_control.campaign.spec import load_spec, spec_from_mapping
+from mass_sim.config_files import load_yaml_mapping
+from mass_sim.validation import ConfigurationError
+
+CONNECT_TIMEOUT_S = 30.0
+
+
+def _leave(signum: int, frame: FrameType | None) -> None:
+    sys.stderr.write("\ncampaign: interrupted again; leaving now (finished chunks are kept)\n")
+    os._exit(130)
+
+
+def _interrupted(signum: int, frame: FrameType | None) -> None:
+    signal.signal(signal.SIGINT, _leave)  # a second Ctrl-C does not wait for the clean-up
+    raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """Worker processes started in here ignore SIGINT (they inherit it): a Ctrl-C at the
+    terminal reaches this process, which then stops them, and none prints a traceback."""
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+@contextlib.contextmanager
+def _client(scheduler: str | None, workers: int | None) -> Iterator[Client]:
+    for name in ("distributed", "tornado"):
+        logging.getLogger(name).setLevel(logging.ERROR)
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+        except (OSError, TimeoutError) as error:
+            raise ConfigurationError(f"cannot reach the scheduler {scheduler}: {error}") from None
+        with client:
+            yield client
+        return
+    with _sigint_ignored():
+        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, processes=True,
+                               threads_per_worker=1, dashboard_address=None,
+                               silence_logs=logging.ERROR)
+    with cluster, Client(cluster) as client:
+        yield client
+
+
+def _run(args: argparse.Namespace) -> int:
+    spec = load_spec(args.spec)
+    check_spec(spec, ScalarEngine())
+    if args.workers is not None and args.workers < 1:
+        raise ConfigurationError(f"--workers must be >= 1, got {args.workers}")
+    with _client(args.scheduler, args.workers) as client:
+        progress = run_campaign(spec, args.out, client, progress=not args.no_progress)
+    rows = read_results(args.out).to_pylist()
+    paths = write_report(spec, rows, args.out, args.command_line)
+    print(f"{progress.computed} chunks computed, {progress.skipped} skipped; "
+          f"{args.out / RESULTS}, {paths['summary.json']}, {paths['report.md']}")
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    campaign = args.directory / CAMPAIGN_FILE
+    if not campaign.is_file() or not (args.directory / RESULTS).is_file():
+        raise ConfigurationError(f"{args.directory} holds no finished campaign "
+                                 f"({CAMPAIGN_FILE} and {RESULTS})")
+    spec = spec_from_mapping(load_yaml_mapping(campaign)["spec"])
+    paths = write_report(spec, read_results(args.directory).to_pylist(), args.directory)
+    print(f"{paths['summary.json']}, {paths['report.md']}, {paths['report.html']}")
+    return 0
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m mass_control.campaign",
+                                     description=__doc__.splitlines()[0])
+    commands = parser.add_subparsers(dest="command", required=True)
+    run = commands.add_parser("run", help="run a campaign spec (resumes in the same DIR)")
+    run.add_argument("spec", type=Path, help="campaign spec YAML (docs/campaigns.md)")
+    run.add_argument("--out", type=Path, required=True, help="campaign directory")
+    run.add_argument("--scheduler", default=None,
+                     help="address of a running Dask scheduler, e.g. tcp://HOST:8786 "
+                          "(default: a local cluster)")
+    run.add_argument("--workers", type=int, default=None,
+                     help="local worker processes (default: one per core)")
+    run.add_argument("--no-progress", action="store_true", help="no progress bar")
+    run.set_defaults(handler=_run)
+    report = commands.add_parser("report", help="re-make summary.json and the report of DIR")
+    report.add_argument("directory", type=Path)
+    report.set_defaults(handler=_report)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit code."""
+    args = _parser().parse_args(argv)
+    args.command_line = shlex.join(["python", "-m", "mass_control.campaign",
+                                    *(sys.argv[1:] if argv is None else argv)])
+    signal.signal(signal.SIGINT, _interrupted)
+    try:
+        return args.handler(args)
+    except ConfigurationError as error:
+        print(f"campaign: error: {error}", file=sys.stderr)
+        return 2
+    except CampaignError as error:
+        print(f"campaign: error: {error}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("\ncampaign: interrupted; the finished chunks are kept: run the same command "
+              "to resume", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,155 @@
+"""What runs a chunk of cases: the :class:`Engine` interface and the scalar offline loop.
+
+An engine is any picklable object with ``run_chunk(cases) -> rows``: one row (a flat dict,
+:func:`case_row`) per case, in the cases' order, and equal for equal cases whatever process
+runs it. :class:`ScalarEngine` runs each case with :func:`mass_control.simulate.simulate_law`;
+a batch engine that steps many cases at once plugs in beside it with the same rows.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, Protocol
+
+import mass_control
+import mass_sim
+from mass_control.analysis.metrics import saturation_shares
+from mass_control.analysis.summary import run_summary
+from mass_control.campaign.design import Case
+from mass_control.offline.closed_loop import ClosedLoopRun
+from mass_control.offline.sampling import SampleSchedule
+from mass_control.scenario import Scenario, load_scenario
+from mass_control.simulate import simulate_law
+from mass_sim.config_files import config_directory
+from mass_sim.validation import ConfigurationError
+
+AXES = ("x", "y", "psi")
+VECTOR_SUFFIXES = {"_x": 0, "_y": 1, "_psi": 2}
+
+
+class Engine(Protocol):
+    """Runs cases; rows in the cases' order (:func:`case_row`)."""
+
+    def run_chunk(self, cases: Sequence[Case]) -> list[dict[str, Any]]:
+        """One result row per case."""
+        ...
+
+
+@functools.cache
+def code_version() -> str:
+    """SHA-256 of the package's source (mass_control, mass_sim) and config files: results
+    are reused only by the same code."""
+    digest = hashlib.sha256()
+    roots = [Path(mass_control.__file__).parent, Path(mass_sim.__file__).parent,
+             config_directory()]
+    for root in roots:
+        for path in sorted(root.rglob("*")):
+            if path.is_file() and path.suffix in (".py", ".yaml", ".csv"):
+                digest.update(f"{root.name}/{path.relative_to(root)}\0".encode())
+                digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def _law_settings(scenario: Scenario, law: str,
+                  settings: Sequence[tuple[str, Any]]) -> dict[str, Any]:
+    """``law.<name>`` settings as scenario paths ``control.law_overrides.<law>.<name>``;
+    ``law.k1_x`` replaces the x entry of the vector ``k1`` of the law's parameters."""
+    parameters = scenario.law_parameters(law)
+    changed: dict[str, Any] = {}
+    for axis, value in settings:
+        name = axis.removeprefix("law.")
+        base, index = name, None
+        for suffix, position in VECTOR_SUFFIXES.items():
+            if name not in parameters and name.endswith(suffix):
+                base, index = name.removesuffix(suffix), position
+        if base not in parameters:
+            raise ConfigurationError(f"axis '{axis}': law {law} has no parameter {base!r}; "
+                                     f"it has {sorted(parameters)}")
+        if index is None:
+            changed[base] = value
+        else:
+            vector = list(changed.get(base, parameters[base]))
+            if len(vector) != 3:
+                raise ConfigurationError(f"axis '{axis}': {law}.{base} is not a 3-vector")
+            vector[index] = value
+            changed[base] = vector
+    return {f"control.law_overrides.{law}.{name}": value for name, value in changed.items()}
+
+
+def case_scenario(case: Case) -> Scenario:
+    """The validated scenario of ``case``: overrides, ``scenario.*`` and ``law.*`` settings."""
+    overrides = {"sea_state": case.sea_state, "seed": case.seed,
+                 "inertia_scale": case.inertia_scale, "damping_scale": case.damping_scale}
+    paths = {axis.removeprefix("scenario."): value for axis, value in case.settings
+             if axis.startswith("scenario.")}
+    scenario = load_scenario(case.scenario, overrides, paths)
+    laws = [(axis, value) for axis, value in case.settings if axis.startswith("law.")]
+    if not laws:
+        return scenario
+    return load_scenario(case.scenario, overrides,
+                         {**paths, **_law_settings(scenario, case.law, laws)})
+
+
+def sample_schedule(rate_hz: float | None, dt_s: float) -> SampleSchedule:
+    """Odometry every 1 / (rate dt) integration steps (every step for None); the rate must
+    divide the integration rate 1 / dt, as the plant node requires."""
+    if rate_hz is None:
+        return SampleSchedule()
+    if isinstance(rate_hz, bool) or not isinstance(rate_hz, int | float) or not rate_hz > 0:
+        raise ConfigurationError(f"axis 'odometry_rate_hz' must be a number > 0, got {rate_hz!r}")
+    period = 1.0 / (rate_hz * dt_s)
+    steps = round(period)
+    if steps < 1 or abs(period - steps) > 1e-9 * period:
+        raise ConfigurationError(f"axis 'odometry_rate_hz': {rate_hz} Hz does not divide the "
+                                 f"integration rate {1.0 / dt_s:g} Hz")
+    return SampleSchedule(steps)
+
+
+def case_row(case: Case, scenario: Scenario, schedule: SampleSchedule,
+             run: ClosedLoopRun) -> dict[str, Any]:
+    """The result row: the case's axes (named ones as the scenario has them), the outcome,
+    every metric of docs/metrics.md flattened as ``<metric>_<axis>``, the saturation shares
+    (``saturation_share`` on any body axis, ``saturation_share_<surge|sway|yaw>``), wall
+    time [s] and the code version."""
+    summary = run_summary(run)
+    row: dict[str, Any] = {
+        "case_index": case.index, "law": case.law, "seed": case.seed,
+        "sea_state": scenario.environment.sea_state,
+        "inertia_scale": scenario.plant.inertia_factor,
+        "damping_scale": scenario.plant.damping_factor,
+        "odometry_rate_hz": 1.0 / (schedule.period_steps * scenario.plant.dt_s),
+        **dict(case.settings), "duration_s": case.duration_s,
+    }
+    for key, value in summary.items():
+        if isinstance(value, dict):
+            row.update({f"{key}_{axis}": item for axis, item in value.items()})
+        elif key != "law":
+            row[key] = value
+    shares = saturation_shares(run.series, scenario.command_limits.max_abs)
+    row["saturation_share"] = shares.pop("any")
+    row.update({f"saturation_share_{axis}": share for axis, share in shares.items()})
+    row["code_version"] = code_version()
+    return row
+
+
+class ScalarEngine:
+    """Each case on its own with the scalar offline loop (``simulate_law``)."""
+
+    def check(self, case: Case) -> None:
+        """Build the case's scenario and schedule without running it (errors now, not on a
+        worker)."""
+        sample_schedule(case.odometry_rate_hz, case_scenario(case).plant.dt_s)
+
+    def run_chunk(self, cases: Sequence[Case]) -> list[dict[str, Any]]:
+        """One row per case, in order."""
+        rows = []
+        for case in cases:
+            scenario = case_scenario(case)
+            schedule = sample_schedule(case.odometry_rate_hz, scenario.plant.dt_s)
+            run = simulate_law(scenario, case.law, duration_s=case.duration_s,
+                               schedule=schedule)
+            rows.append(case_row(case, scenario, schedule, run))
+        return rows
