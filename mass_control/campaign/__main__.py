@@ -87,8 +87,8 @@ def _run(args: argparse.Namespace) -> int:
     check_spec(spec, ScalarEngine())
     if args.workers is not None and args.workers < 1:
         raise ConfigurationError(f"--workers must be >= 1, got {args.workers}")
-    with _client(args.scheduler, args.workers) as client:
-        progress = run_campaign(spec, args.out, client, progress=not args.no_progress)
+    progress = run_campaign(spec, args.out, lambda: _client(args.scheduler, args.workers),
+                            progress=not args.no_progress)
     rows = read_results(args.out).to_pylist()
     paths = write_report(spec, rows, args.out, args.command_line)
     print(f"{progress.computed} chunks computed, {progress.skipped} skipped; "

@@ -40,14 +40,15 @@ class Engine(Protocol):
 
 @functools.cache
 def code_version() -> str:
-    """SHA-256 of the package's source (mass_control, mass_sim) and config files: results
-    are reused only by the same code."""
+    """SHA-256 of the package's source (mass_control, mass_sim) and config files (not the
+    campaign specs in ``config/campaigns``): results are reused only by the same code."""
     digest = hashlib.sha256()
     roots = [Path(mass_control.__file__).parent, Path(mass_sim.__file__).parent,
              config_directory()]
     for root in roots:
         for path in sorted(root.rglob("*")):
-            if path.is_file() and path.suffix in (".py", ".yaml", ".csv"):
+            if path.is_file() and path.suffix in (".py", ".yaml", ".csv") \
+                    and path.relative_to(root).parts[0] != "campaigns":
                 digest.update(f"{root.name}/{path.relative_to(root)}\0".encode())
                 digest.update(path.read_bytes())
     return digest.hexdigest()

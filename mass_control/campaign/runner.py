@@ -10,13 +10,15 @@ come from the same code version as the client's (a worker with other code is ref
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
+from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from distributed import Client, as_completed
 
-from mass_control.campaign.design import campaign_cases, chunks, probe_cases
+from mass_control.campaign.design import Case, campaign_cases, chunks, probe_cases
 from mass_control.campaign.engine import Engine, ScalarEngine, code_version
 from mass_control.campaign.results import (
     RESULTS,
@@ -53,10 +55,13 @@ def check_spec(spec: CampaignSpec, engine: ScalarEngine) -> None:
         engine.check(case)
 
 
-def run_campaign(spec: CampaignSpec, out: Path, client: Client, engine: Engine | None = None,
-                 *, progress: bool = True, report: Any = print) -> CampaignProgress:
-    """Compute the missing chunks on ``client``'s cluster, then write ``results.parquet``
-    (rows in case order) and ``campaign.json`` (the spec and code version)."""
+def run_campaign(spec: CampaignSpec, out: Path,
+                 connect: Callable[[], AbstractContextManager[Client]],
+                 engine: Engine | None = None, *, progress: bool = True,
+                 report: Callable[[str], Any] = print) -> CampaignProgress:
+    """Compute the missing chunks on the cluster of the client that ``connect()`` opens (not
+    opened when nothing is missing), then write ``results.parquet`` (rows in case order)
+    and ``campaign.json`` (the spec and code version)."""
     engine = engine or ScalarEngine()
     version = campaign_version(code_version(), spec.scenario)
     cases = campaign_cases(spec)
@@ -68,8 +73,20 @@ def run_campaign(spec: CampaignSpec, out: Path, client: Client, engine: Engine |
     report(f"campaign {spec.name}: {len(cases)} scenarios in {len(parts)} chunks; skipped "
            f"{skipped} chunks already done, computing {len(todo)}")
     out.mkdir(parents=True, exist_ok=True)
+    if todo:
+        with connect() as client:
+            _compute(client, engine, todo, out, progress)
+    write_table(out / RESULTS, combine([chunk_path(out, digest) for digest in digests]))
+    (out / CAMPAIGN_FILE).write_text(json.dumps(
+        {"spec": spec.to_mapping(), "version": version, "chunks": digests}, indent=2) + "\n")
+    return CampaignProgress(len(cases), len(parts), skipped, len(todo))
+
+
+def _compute(client: Client, engine: Engine, todo: list[tuple[list[Case], str]], out: Path,
+             progress: bool) -> None:
+    """Submit one task per chunk; write each chunk's file as its rows arrive."""
     bar = progress_bar(sum(len(part) for part, _ in todo), "campaign", "scenarios",
-                       enabled=progress and bool(todo), log_interval_s=10.0)
+                       enabled=progress, log_interval_s=10.0)
     futures = {client.submit(engine.run_chunk, part, key=f"chunk-{digest}", pure=False):
                (part, digest) for part, digest in todo}
     done = 0
@@ -92,7 +109,3 @@ def run_campaign(spec: CampaignSpec, out: Path, client: Client, engine: Engine |
         for future in futures:
             future.cancel()
         bar.close()
-    write_table(out / RESULTS, combine([chunk_path(out, digest) for digest in digests]))
-    (out / CAMPAIGN_FILE).write_text(json.dumps(
-        {"spec": spec.to_mapping(), "version": version, "chunks": digests}, indent=2) + "\n")
-    return CampaignProgress(len(cases), len(parts), skipped, len(todo))
