@@ -48,8 +48,12 @@ def write_table(path: Path, table: pa.Table) -> None:
     """Write ``table`` to ``path`` atomically (temporary file in the same folder, rename)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    pq.write_table(table, temporary)
-    os.replace(temporary, path)
+    try:
+        pq.write_table(table, temporary)
+        os.replace(temporary, path)
+    except BaseException:  # Ctrl-C included: no partial file stays behind
+        temporary.unlink(missing_ok=True)
+        raise
 
 
 def write_chunk(path: Path, rows: Sequence[dict[str, Any]]) -> None:
