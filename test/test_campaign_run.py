@@ -65,6 +65,9 @@ def test_small_campaign_equals_direct_runs_and_resumes(tmp_path):
     assert again.returncode == 0, again.stderr
     assert "skipped 4 chunks already done, computing 0" in again.stdout
     assert pq.read_table(out / "results.parquet").equals(table)
+    remade = run_campaign("report", str(out))
+    assert remade.returncode == 0, remade.stderr
+    assert json.loads((out / "summary.json").read_text()) == summary
 
 
 def test_ctrl_c_exits_130_without_traceback_and_the_run_resumes(tmp_path):

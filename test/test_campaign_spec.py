@@ -137,3 +137,13 @@ def test_spec_file_scenario_path_is_relative_to_the_spec(tmp_path):
     (tmp_path / "spec.yaml").write_text("name: x\nscenario: mine.yaml\nduration_s: 5\n"
                                         "laws: [cst]\nseeds: 1\n")
     assert load_spec(tmp_path / "spec.yaml").scenario == str(tmp_path / "mine.yaml")
+
+
+def test_cli_report_of_a_directory_without_a_campaign_is_exit_2(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "mass_control.campaign", "report",
+                             str(tmp_path)], cwd=REPO, capture_output=True, text=True,
+                            timeout=60, env={"PYTHONPATH": str(REPO), "PATH": ""})
+    assert result.returncode == 2
+    assert result.stderr.strip().splitlines() == [
+        f"campaign: error: {tmp_path} holds no finished campaign (campaign.json and "
+        "results.parquet)"]

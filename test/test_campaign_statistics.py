@@ -42,17 +42,26 @@ def test_wilson_interval_is_the_formula_by_hand():
 def test_wilcoxon_exact_p_value_by_hand():
     # Differences -1, 2..10: ranks 1..10, W- = 1. Of the 2^10 sign patterns, those with
     # W- <= 1 are {} and {1}: exact two-sided p = 2 * 2 / 1024.
-    result = paired_wilcoxon([-1.0, *range(2, 11)])
+    differences = [-1.0, *range(2, 11)]
+    result = paired_wilcoxon(np.array(differences) + 3.0, [3.0] * 10)
     assert result["p_value"] == pytest.approx(4 / 1024, rel=1e-12)
-    assert result["median"] == 5.5
+    assert result["median"] == pytest.approx(5.5)
     assert result["pairs"] == 10
     # Zeros are dropped: the same p with two zero differences added; none left: p = 1.
-    assert paired_wilcoxon([0.0, -1.0, *range(2, 11), 0.0])["p_value"] == pytest.approx(
-        4 / 1024)
-    assert paired_wilcoxon([0.0, 0.0, 0.0])["p_value"] == 1.0
+    with_zeros = [0.0, *differences, 0.0]
+    assert paired_wilcoxon(with_zeros, [0.0] * 12)["p_value"] == pytest.approx(4 / 1024)
+    assert paired_wilcoxon([1.0, 2.0, 3.0], [1.0, 2.0, 3.0])["p_value"] == 1.0
     # All ten of one sign: p = 2 / 1024.
-    assert paired_wilcoxon([-float(i) for i in range(1, 11)])["p_value"] == pytest.approx(
-        2 / 1024)
+    assert paired_wilcoxon([-float(i) for i in range(1, 11)], [0.0] * 10)["p_value"] == \
+        pytest.approx(2 / 1024)
+
+
+def test_a_repeated_outcome_is_no_sample():
+    # Ten seeds that change nothing (calm water): one outcome ten times, no p-value.
+    result = paired_wilcoxon([2.0] * 10, [3.0] * 10)
+    assert result["repeated"] and result["p_value"] is None and result["median"] == -1.0
+    assert verdict(result) == "lower in every run (one outcome)"
+    assert paired_failures([True] * 5, [False] * 5)["p_value"] is None
 
 
 def test_mcnemar_exact_by_hand():
@@ -107,8 +116,8 @@ def test_run_quantities_and_failure_rule():
 
 
 def test_comparisons_pair_the_same_seeds():
-    rows = [_row("ast_tde", seed, 1.0 + seed, 10.0) for seed in range(10)]
-    rows += [_row("cst", seed, 2.0 + seed + seed * 0.1, 9.0) for seed in range(10)]
+    rows = [_row("ast_tde", seed, 1.0 + seed, 10.0 + seed) for seed in range(10)]
+    rows += [_row("cst", seed, 2.0 + seed + seed * 0.1, 9.0 + seed) for seed in range(10)]
     result = {entry["claim"]: entry for entry in
               comparisons(rows, ["sea_state"], ["seed"], ["cst", "ast_tde"], 0.1)}
     tracking = result["tracking error"]
@@ -116,5 +125,5 @@ def test_comparisons_pair_the_same_seeds():
     assert tracking["median"] == pytest.approx(np.median([-1.0 - 0.1 * s for s in range(10)]))
     assert tracking["p_value"] == pytest.approx(2 / 1024)  # all ten in favour
     assert tracking["verdict"] == "supported"
-    assert result["control effort"]["verdict"] == "contradicted"  # AST-TDE 10 vs 9 every seed
+    assert result["control effort"]["verdict"] == "contradicted"  # AST-TDE 1 higher at every seed
     assert result["robustness"]["verdict"] == "not shown"

@@ -195,7 +195,9 @@ def write_report(spec: CampaignSpec, rows: Sequence[Mapping[str, Any]], out: Pat
               "other law (negative: in favour of the claim) with its bootstrap interval, and "
               "the two-sided Wilcoxon signed-rank p-value; for robustness the difference of "
               "the failure rates and the exact McNemar p-value. \"supported\" / "
-              "\"contradicted\": p < 0.05.", "",
+              "\"contradicted\": p < 0.05. Where the seeds change nothing (every run of "
+              "both laws alike, as in calm water) the pairs are one outcome repeated, not a "
+              "sample: no p-value, \"lower / higher in every run (one outcome)\".", "",
               *verdict_table(summary["comparisons"]), "", "## Figures", ""]
     axes = heatmap_axes(spec)
     if axes is not None:

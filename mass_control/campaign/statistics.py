@@ -80,37 +80,47 @@ def _quantile(q: float) -> Callable[..., Any]:
     return statistic
 
 
-def paired_wilcoxon(differences: Sequence[float]) -> dict[str, Any]:
-    """Median of paired differences with its bootstrap interval and the two-sided Wilcoxon
-    signed-rank p-value (exact for small samples; zero differences dropped; p = 1 when all
-    are zero)."""
-    sample = np.asarray(differences, dtype=float)
+def paired_wilcoxon(challenger: Sequence[float], other: Sequence[float]) -> dict[str, Any]:
+    """Median of the paired differences challenger - other with its bootstrap interval and
+    the two-sided Wilcoxon signed-rank p-value (exact for small samples; zero differences
+    dropped; p = 1 when all are zero). When neither law's value changes from pair to pair
+    (the seeds change nothing, e.g. in calm water) the pairs are one outcome repeated, not
+    a sample: p is None and ``repeated`` is True."""
+    a, b = np.asarray(challenger, dtype=float), np.asarray(other, dtype=float)
+    sample = a - b
     if not len(sample):
-        return {"pairs": 0, "median": None, "ci": None, "p_value": None}
+        return {"pairs": 0, "median": None, "ci": None, "p_value": None, "repeated": False}
+    repeated = len(sample) > 1 and bool(np.all(a == a[0]) and np.all(b == b[0]))
     nonzero = sample[sample != 0.0]
-    p_value = 1.0 if not len(nonzero) else float(stats.wilcoxon(nonzero).pvalue)
+    p_value = None if repeated else (1.0 if not len(nonzero) else
+                                     float(stats.wilcoxon(nonzero).pvalue))
     return {"pairs": len(sample), "median": float(np.median(sample)),
-            "ci": bootstrap_interval(sample, np.median), "p_value": p_value}
+            "ci": bootstrap_interval(sample, np.median), "p_value": p_value,
+            "repeated": repeated}
 
 
 def paired_failures(challenger: Sequence[bool], other: Sequence[bool]) -> dict[str, Any]:
     """Paired failure comparison: difference of the failure rates (challenger - other) with
     its bootstrap interval, and the exact McNemar p-value (binomial test on the discordant
-    pairs; 1 when there are none)."""
+    pairs; 1 when there are none; None when the outcomes repeat, as above)."""
     a, b = np.asarray(challenger, dtype=bool), np.asarray(other, dtype=bool)
     only_challenger, only_other = int(np.sum(a & ~b)), int(np.sum(~a & b))
     discordant = only_challenger + only_other
-    p_value = 1.0 if discordant == 0 else float(stats.binomtest(only_challenger, discordant,
-                                                                0.5).pvalue)
+    repeated = len(a) > 1 and bool(np.all(a == a[0]) and np.all(b == b[0])) and discordant > 0
+    p_value = None if repeated else (1.0 if discordant == 0 else float(
+        stats.binomtest(only_challenger, discordant, 0.5).pvalue))
     difference = a.astype(float) - b.astype(float)
     return {"pairs": len(a), "median": float(difference.mean()) if len(a) else None,
-            "ci": bootstrap_interval(difference, np.mean), "p_value": p_value}
+            "ci": bootstrap_interval(difference, np.mean), "p_value": p_value,
+            "repeated": repeated}
 
 
 def verdict(comparison: Mapping[str, Any], alpha: float = ALPHA) -> str:
     """"supported" (the challenger lower, p < alpha), "contradicted" (higher, p < alpha) or
-    "not shown"."""
+    "not shown"; for a repeated outcome "lower/higher in every run (one outcome)"."""
     p_value, effect = comparison["p_value"], comparison["median"]
+    if comparison.get("repeated") and effect:
+        return f"{'lower' if effect < 0.0 else 'higher'} in every run (one outcome)"
     if p_value is None or effect is None or p_value >= alpha or effect == 0.0:
         return "not shown"
     return "supported" if effect < 0.0 else "contradicted"
@@ -190,9 +200,9 @@ def comparisons(rows: Sequence[Mapping[str, Any]], axes: Sequence[str],
                     comparison = paired_failures([a["failed"] for a, _ in pairs],
                                                  [b["failed"] for _, b in pairs])
                 else:
-                    comparison = paired_wilcoxon([
-                        a[quantity] - b[quantity] for a, b in pairs
-                        if a[quantity] is not None and b[quantity] is not None])
+                    both = [(a[quantity], b[quantity]) for a, b in pairs
+                            if a[quantity] is not None and b[quantity] is not None]
+                    comparison = paired_wilcoxon([a for a, _ in both], [b for _, b in both])
                 result.append({"cell": dict(zip(axes, cell)), "claim": claim,
                                "quantity": quantity, "against": other, **comparison,
                                "verdict": verdict(comparison)})
