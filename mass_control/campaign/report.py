@@ -152,11 +152,15 @@ def box_figure(spec: CampaignSpec, rows: Sequence[Mapping[str, Any]], quantity: 
                 for members in groups.values()]
         positions = [index + (offset - (len(spec.laws) - 1) / 2) * width
                      for index in range(len(groups))]
-        boxes = ax.boxplot([sample or [np.nan] for sample in data], positions=positions,
-                           widths=width * 0.9, patch_artist=True, manage_ticks=False)
-        for patch in boxes["boxes"]:
-            patch.set_facecolor(f"C{offset}")
-        ax.plot([], [], color=f"C{offset}", label=law_title(law), linewidth=6)
+        colour = f"C{offset}"
+        ax.boxplot([sample or [np.nan] for sample in data], positions=positions,
+                   widths=width * 0.9, manage_ticks=False, showfliers=False,
+                   boxprops={"color": colour}, whiskerprops={"color": colour},
+                   capprops={"color": colour}, medianprops={"color": colour, "linewidth": 2})
+        for position, sample in zip(positions, data):  # every run, beside its box
+            ax.plot([position] * len(sample), sample, "o", color=colour, markersize=3,
+                    alpha=0.6)
+        ax.plot([], [], "o-", color=colour, label=law_title(law))
     ax.set_xticks(range(len(groups)),
                   [_cell_label(dict(zip(spec.grid_axes, cell))) for cell in groups],
                   rotation=30, ha="right", fontsize=8)
