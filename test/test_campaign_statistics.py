@@ -7,6 +7,7 @@ import pytest
 
 from mass_control.campaign.statistics import (
     bootstrap_interval,
+    cell_statistics,
     comparisons,
     paired_failures,
     paired_wilcoxon,
@@ -127,3 +128,12 @@ def test_comparisons_pair_the_same_seeds():
     assert tracking["verdict"] == "supported"
     assert result["control effort"]["verdict"] == "contradicted"  # AST-TDE 1 higher at every seed
     assert result["robustness"]["verdict"] == "not shown"
+
+
+def test_list_valued_axes_make_cells():
+    rows = [{**_row("cst", seed, 1.0, 9.0), "scenario.limits": [50.0, 60.0, 7.0]}
+            for seed in range(3)]
+    rows.append({**_row("cst", 0, 1.0, 9.0), "scenario.limits": [5.0, 6.0, 0.7]})
+    cells = cell_statistics(rows, ["scenario.limits"], ["cst"], 0.1)
+    assert [(cell["cell"]["scenario.limits"], cell["runs"]) for cell in cells] == [
+        ((50.0, 60.0, 7.0), 3), ((5.0, 6.0, 0.7), 1)]

@@ -176,8 +176,15 @@ def group_by(rows: Sequence[Mapping[str, Any]], axes: Sequence[str]) -> dict[tup
     """Rows grouped by their values of ``axes`` (one group without axes)."""
     groups: dict[tuple, list] = {}
     for row in rows:
-        groups.setdefault(tuple(row[axis] for axis in axes), []).append(row)
+        groups.setdefault(axis_key(row, axes), []).append(row)
     return groups
+
+
+def axis_key(row: Mapping[str, Any], axes: Sequence[str]) -> tuple:
+    """The row's values of ``axes`` as a hashable key (a list value, e.g. of a
+    ``scenario.*`` axis, as a tuple)."""
+    return tuple(tuple(row[axis]) if isinstance(row[axis], list) else row[axis]
+                 for axis in axes)
 
 
 def comparisons(rows: Sequence[Mapping[str, Any]], axes: Sequence[str],
@@ -189,7 +196,7 @@ def comparisons(rows: Sequence[Mapping[str, Any]], axes: Sequence[str],
         return []
     result = []
     for cell, members in group_by(rows, axes).items():
-        by_law = {law: {tuple(row[axis] for axis in pair_axes):
+        by_law = {law: {axis_key(row, pair_axes):
                         run_quantities(row, saturation_share)
                         for row in members if row["law"] == law} for law in laws}
         for other in (law for law in laws if law != CHALLENGER):
