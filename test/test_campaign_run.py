@@ -1,5 +1,6 @@
-"""A small campaign end to end over a local Dask cluster: the Parquet rows equal direct
-offline runs, a second run skips every chunk, Ctrl-C exits 130 and the run resumes."""
+"""A small campaign end to end over a local Dask cluster: Ctrl-C exits 130 and keeps the
+finished chunks, the run resumes, its Parquet rows equal direct offline runs, and a third run
+skips every chunk."""
 
 import json
 import os
@@ -21,7 +22,7 @@ laws: [cst, ast_tde]
 seeds: 2
 axes:
   sea_state: [0, 2]
-chunk_size: 2
+chunk_size: 1
 """
 REQUIRED = ["law", "seed", "sea_state", "inertia_scale", "damping_scale", "odometry_rate_hz",
             "bounded", "diverged_at_s", "effort_eq32_x", "effort_eq32_y", "effort_eq32_psi",
@@ -30,11 +31,37 @@ REQUIRED = ["law", "seed", "sea_state", "inertia_scale", "damping_scale", "odome
 COMPARED = ("effort_eq32", "rms_error_after_10s", "max_abs_u", "chattering", "overshoot")
 
 
-def test_small_campaign_equals_direct_runs_and_resumes(tmp_path):
+def _interrupt_after_the_first_chunk(spec, out):
+    """Start ``run``, send SIGINT to its process group (a terminal's Ctrl-C) once a chunk
+    is done; returns the process after it exited."""
+    process = start(["mass_control.campaign", "run", str(spec), "--out", str(out),
+                     "--workers", "2", "--no-progress"])
+    try:
+        deadline = time.monotonic() + 120.0
+        while not list((out / "chunks").glob("*.parquet")):
+            assert process.poll() is None, process.communicate()
+            assert time.monotonic() < deadline, "no chunk finished within 120 s"
+            time.sleep(0.1)
+        os.killpg(process.pid, signal.SIGINT)
+        process.stdout_text, process.stderr_text = process.communicate(timeout=60)
+    finally:
+        stop(process)
+    return process
+
+
+def test_interrupted_campaign_resumes_equals_direct_runs_and_then_skips_everything(tmp_path):
     spec, out = write_spec(tmp_path / "small.yaml", SPEC), tmp_path / "out"
-    first = run_campaign("run", str(spec), "--out", str(out), "--workers", "2")
-    assert first.returncode == 0, first.stderr
-    assert "skipped 0 chunks already done, computing 4" in first.stdout
+    interrupted = _interrupt_after_the_first_chunk(spec, out)
+    assert interrupted.returncode == 130, interrupted.stderr_text
+    assert "Traceback" not in interrupted.stderr_text + interrupted.stdout_text
+    assert "interrupted; the finished chunks are kept" in interrupted.stderr_text
+    kept = len(list((out / "chunks").glob("*.parquet")))
+    assert 1 <= kept < 8
+    assert not list((out / "chunks").glob(".*tmp"))  # no partial chunk left behind
+
+    resumed = run_campaign("run", str(spec), "--out", str(out), "--workers", "2")
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"skipped {kept} chunks already done, computing {8 - kept}" in resumed.stdout
     table = pq.read_table(out / "results.parquet")
     assert table.num_rows == 8
     assert set(REQUIRED) <= set(table.column_names)
@@ -63,37 +90,8 @@ def test_small_campaign_equals_direct_runs_and_resumes(tmp_path):
 
     again = run_campaign("run", str(spec), "--out", str(out))
     assert again.returncode == 0, again.stderr
-    assert "skipped 4 chunks already done, computing 0" in again.stdout
+    assert "skipped 8 chunks already done, computing 0" in again.stdout
     assert pq.read_table(out / "results.parquet").equals(table)
     remade = run_campaign("report", str(out))
     assert remade.returncode == 0, remade.stderr
     assert json.loads((out / "summary.json").read_text()) == summary
-
-
-def test_ctrl_c_exits_130_without_traceback_and_the_run_resumes(tmp_path):
-    spec = write_spec(tmp_path / "slow.yaml", SPEC.replace("chunk_size: 2", "chunk_size: 1")
-                      .replace("duration_s: 11", "duration_s: 4"))
-    out = tmp_path / "out"
-    process = start(["mass_control.campaign", "run", str(spec), "--out", str(out),
-                     "--workers", "2", "--no-progress"])
-    try:
-        deadline = time.monotonic() + 90.0
-        while not list((out / "chunks").glob("*.parquet")):
-            assert process.poll() is None, process.communicate()
-            assert time.monotonic() < deadline, "no chunk finished within 90 s"
-            time.sleep(0.1)
-        os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole group
-        stdout, stderr = process.communicate(timeout=60)
-    finally:
-        stop(process)
-    assert process.returncode == 130, stderr
-    assert "Traceback" not in stderr and "Traceback" not in stdout
-    assert "interrupted; the finished chunks are kept" in stderr
-    kept = len(list((out / "chunks").glob("*.parquet")))
-    assert 1 <= kept < 8
-    assert not list((out / "chunks").glob(".*tmp"))  # no partial chunk left behind
-    resumed = run_campaign("run", str(spec), "--out", str(out), "--workers", "2")
-    assert resumed.returncode == 0, resumed.stderr
-    assert f"skipped {kept} chunks already done, computing {8 - kept}" in resumed.stdout
-    assert pq.read_table(out / "results.parquet").num_rows == 8
-
