@@ -12,6 +12,7 @@ from mass_control.analysis.metrics import (
     null_metrics,
     overshoot,
     run_metrics,
+    saturation_shares,
     settling_time,
 )
 from mass_control.analysis.series import RunSeries
@@ -119,3 +120,15 @@ def test_diverged_runs_get_every_metric_key_with_null_values():
     for key in METRIC_KEYS:
         assert set(real[key]) == set(empty[key])
         assert all(value is None for value in empty[key].values())
+
+
+def test_saturation_shares_count_samples_at_the_body_limits():
+    # Heading pi/2: body surge = earth y, body sway = -earth x. Limits 500 N, 500 N, 100 N m.
+    t = np.arange(4) * DT
+    eta = np.column_stack([np.zeros(4), np.zeros(4), np.full(4, math.pi / 2)])
+    u = np.array([[0.0, 500.0, 0.0],      # surge at its limit
+                  [-500.0, 100.0, 100.0],  # sway (+500) and yaw at theirs
+                  [0.0, 0.0, 0.0],
+                  [0.0, -499.0, -99.0]])   # inside
+    shares = saturation_shares(synthetic_series(t, eta, eta, u), (500.0, 500.0, 100.0))
+    assert shares == pytest.approx({"surge": 0.25, "sway": 0.25, "yaw": 0.25, "any": 0.5})
