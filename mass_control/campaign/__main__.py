@@ -76,7 +76,7 @@ def _client(scheduler: str | None, workers: int | None) -> Iterator[Client]:
         return
     with _sigint_ignored():
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, processes=True,
-                               threads_per_worker=1, dashboard_address=None,
+                               threads_per_worker=1, dashboard_address=":0",
                                silence_logs=logging.ERROR)
     with cluster, Client(cluster) as client:
         yield client
