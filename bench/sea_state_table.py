@@ -17,7 +17,7 @@ import argparse
 
 import numpy as np
 
-from mass_control.analysis.metrics import saturated_share
+from mass_control.analysis.metrics import saturation_shares
 from mass_control.analysis.summary import run_summary
 from mass_control.laws import LAW_NAMES
 from mass_control.scenario import load_scenario
@@ -57,7 +57,8 @@ def main() -> None:
                 bounded += 1
                 errors.append(list(summary["rms_error_after_10s"].values()))
                 efforts.append(list(summary["effort_eq32"].values()))
-                saturated.append(saturated_share(run.series, scenario.command_limits.max_abs))
+                limits = scenario.command_limits.max_abs
+                saturated.append(saturation_shares(run.series, limits)["any"])
             if not bounded:
                 print(f"| {_cell_name(cell)} | {law} | | | | 0 / {args.seeds} |")
                 continue

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import argparse
 
-from mass_control.analysis.metrics import saturated_share
+from mass_control.analysis.metrics import saturation_shares
 from mass_control.analysis.summary import run_summary
 from mass_control.offline.closed_loop import run_closed_loop
 from mass_control.scenario import Scenario, load_scenario
@@ -33,7 +33,7 @@ def _row(scenario: Scenario, law: str, options: dict, duration_s: float) -> str:
     if not summary["bounded"]:
         return f"| {law} | {name} | diverged at {summary['diverged_at_s']:.2f} s " \
                f"({summary['divergence_reason']}) | | | |"
-    saturated = saturated_share(run.series, scenario.command_limits.max_abs)
+    saturated = saturation_shares(run.series, scenario.command_limits.max_abs)["any"]
 
     def fmt(block: dict, digits: int) -> str:
         return " / ".join(f"{v:.{digits}f}" for v in block.values())

@@ -10,7 +10,7 @@ import math
 
 import pytest
 
-from mass_control.analysis.metrics import saturated_share
+from mass_control.analysis.metrics import saturation_shares
 from mass_control.analysis.summary import run_summary
 from mass_control.laws import make_law
 from mass_control.offline.closed_loop import run_closed_loop
@@ -27,7 +27,8 @@ def _run(law, sensors, options):
                           scenario.trajectory, scenario.plant.initial_state, DURATION_S,
                           scenario.plant.dt_s, scenario.limits, scenario.command_limits,
                           sensor=scenario.make_sensor())
-    return run, run_summary(run), saturated_share(run.series, scenario.command_limits.max_abs)
+    shares = saturation_shares(run.series, scenario.command_limits.max_abs)
+    return run, run_summary(run), shares["any"]
 
 
 @pytest.mark.parametrize("law", ["st_tde", "ast_tde"])

@@ -55,15 +55,6 @@ def chattering_index(t_s: np.ndarray, u: np.ndarray) -> np.ndarray:
     return (np.abs(np.diff(u, axis=0)) / np.diff(t_s)[:, None]).mean(axis=0)
 
 
-def saturated_share(series: RunSeries, max_abs: Sequence[float]) -> float:
-    """The share of samples whose body wrench tau = J^T U sits at a limit of ``max_abs``
-    [N, N, N m] on some axis (within 1e-9 relative): how often a limit shaped the command."""
-    if not len(series):
-        return 0.0
-    tau = np.abs(series.to_body(series.u_earth))
-    return float(np.mean(np.any(tau >= np.asarray(max_abs) * (1.0 - 1e-9), axis=1)))
-
-
 def overshoot(e: np.ndarray) -> np.ndarray:
     """Per axis: the largest excursion of e beyond zero against the initial error's sign.
 
@@ -117,6 +108,16 @@ def run_metrics(series: RunSeries, bands: SettlingBands | None = None,
         "disturbance_rms": per_axis([None] * 3 if series.disturbance_earth is None else
                                     np.sqrt(np.nanmean(series.disturbance_earth ** 2, axis=0))),
     }
+
+
+def saturation_shares(series: RunSeries, max_abs: Sequence[float],
+                      tolerance: float = 1e-9) -> dict:
+    """Share of the samples whose body wrench tau = J^T U is at its saturation ``max_abs``
+    [N, N, N m] (within ``tolerance`` relative), per body axis and on ``any`` axis."""
+    at_limit = np.abs(series.to_body(series.u_earth)) >= np.asarray(max_abs) * (1.0 - tolerance)
+    if not len(at_limit):
+        return {**per_axis([0.0] * 3, BODY_AXES), "any": 0.0}
+    return {**per_axis(at_limit.mean(axis=0), BODY_AXES), "any": float(at_limit.any(axis=1).mean())}
 
 
 METRIC_KEYS = ("effort_eq32", "effort_eq32_body", "mean_abs_u", "mean_abs_e",
