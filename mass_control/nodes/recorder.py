@@ -32,7 +32,6 @@ from pathlib import Path
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.callback_groups import CallbackGroup
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -45,7 +44,8 @@ from mass_control.bag.writer import COMPRESSIONS, BagWriter, qos_profile
 from mass_control.messages.classes import UnknownMessageTypeError, message_class
 from mass_control.messages.diagnostics import OK, WARN, diagnostic_array
 from mass_control.ros.node_main import run_node, running
-from mass_control.ros.parameters import ParameterSpec, declare_parameters
+from mass_control.ros.parameters import ParameterSpec, StringListSpec, declare_parameters
+from mass_control.ros.topic_sources import OwnLoop, is_hidden, never_called
 from mass_control.ros.wait_loop import SubscriptionWaiter, take_raw
 from mass_sim.timing import NANOSECONDS
 from mass_sim.validation import ConfigurationError
@@ -53,24 +53,6 @@ from mass_sim.validation import ConfigurationError
 SERVICE_PERIOD_S = 0.02  # parameter services: 50 Hz
 REPORT_PERIOD_S = 1.0  # /diagnostics
 BATCH_S = 0.002  # pause after a drain: messages accumulate instead of one wake-up each
-
-
-@dataclass(frozen=True)
-class StringListSpec(ParameterSpec):
-    """A string-array parameter (absent or ``[]``: the empty list)."""
-
-    def validate(self, value: Any, node_name: str) -> list[str]:
-        """The list of non-empty, stripped strings, or ConfigurationError."""
-        if value is None:
-            return []
-        if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
-            raise ConfigurationError(f"parameter '{node_name}.{self.name}' must be a list of "
-                                     f"strings, got {value!r}")
-        names = [v.strip() for v in value]
-        if any(not v for v in names):
-            raise ConfigurationError(f"parameter '{node_name}.{self.name}' has an empty "
-                                     f"topic name: {list(value)!r}")
-        return names
 
 
 RECORDER_PARAMETERS: list[ParameterSpec] = [
@@ -104,21 +86,6 @@ def validate_output(value: str, node_name: str) -> Path:
     return path
 
 
-class _OwnLoop(CallbackGroup):
-    """A callback group no executor runs: the recorder's loop takes these messages itself."""
-
-    def can_execute(self, entity: Any) -> bool:
-        """Never: keeps the subscriptions out of the executor's wait set."""
-        return False
-
-    def beginning_execution(self, entity: Any) -> bool:
-        """Never."""
-        return False
-
-    def ending_execution(self, entity: Any) -> None:
-        """Nothing to release."""
-
-
 def offered_profile(info: TopicEndpointInfo) -> dict[str, Any]:
     """A publisher's QoS as rosbag2 records it (metadata version 9)."""
     q = info.qos_profile
@@ -140,11 +107,6 @@ def adapted_qos(publishers: list[TopicEndpointInfo], depth: int) -> QoSProfile:
                       else ReliabilityPolicy.BEST_EFFORT,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                       else DurabilityPolicy.VOLATILE)
-
-
-def is_hidden(topic: str) -> bool:
-    """A hidden topic (a name component starting with ``_``), as ``ros2 topic list`` hides."""
-    return any(part.startswith("_") for part in topic.split("/"))
 
 
 @dataclass
@@ -186,7 +148,7 @@ class RecorderNode(Node):
                                      f"the bag: {error}") from None
         self.topics: dict[str, RecordedTopic] = {}
         self.skipped: dict[str, str] = {}  # topic -> why it is not recorded
-        self._own_loop = _OwnLoop()
+        self._own_loop = OwnLoop()
         self._diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self._started = time.monotonic()
         self._finished = False
@@ -232,7 +194,7 @@ class RecorderNode(Node):
             self._skip(name, f"no message definition ({error})")
             return
         qos = adapted_qos(publishers, self.params["qos_depth"])
-        subscription = self.create_subscription(kind, name, _never_called, qos, raw=True,
+        subscription = self.create_subscription(kind, name, never_called, qos, raw=True,
                                                 callback_group=self._own_loop)
         self.topics[name] = RecordedTopic(name, type_name, kind, subscription, channel_id,
                                           single_publisher=len(publishers) == 1)
@@ -301,10 +263,6 @@ class RecorderNode(Node):
 def _lost(topics: Any) -> int:
     """Sequence gaps over the topics where they are measurable (a single publisher)."""
     return sum(t.gaps for t in topics if t.single_publisher)
-
-
-def _never_called(data: bytes) -> None:
-    """Subscription callback placeholder: the recorder's own loop takes the messages."""
 
 
 def spin_recorder(node: RecorderNode) -> int:

@@ -125,3 +125,21 @@ def scenario_overrides(values: dict[str, Any]) -> dict[str, Any]:
     overrides (the 'scenario's own' values left out)."""
     unset = {spec.name: spec.default for spec in scenario_override_parameters()}
     return {name: (None if values[name] == unset[name] else values[name]) for name in unset}
+
+
+@dataclass(frozen=True)
+class StringListSpec(ParameterSpec):
+    """A string-array parameter (absent or ``[]``: the empty list)."""
+
+    def validate(self, value: Any, node_name: str) -> list[str]:
+        """The list of non-empty, stripped strings, or ConfigurationError."""
+        if value is None:
+            return []
+        if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
+            raise ConfigurationError(f"parameter '{node_name}.{self.name}' must be a list of "
+                                     f"strings, got {value!r}")
+        names = [v.strip() for v in value]
+        if any(not v for v in names):
+            raise ConfigurationError(f"parameter '{node_name}.{self.name}' has an empty "
+                                     f"topic name: {list(value)!r}")
+        return names
