@@ -79,6 +79,8 @@ setup(
             'fake_vessel = mass_control.bridge.fake_vessel:main',
             'frame_adapter = mass_control.nodes.frame_adapter:main',
             'campaign = mass_control.campaign.__main__:main',
+            'foxglove = mass_control.nodes.foxglove:main',
+            'viz = mass_control.nodes.viz:main',
         ],
     },
 )

@@ -23,6 +23,8 @@ EXEC_DEPENDS = [
     'python3-numpy',
     'python3-yaml',
     'python3-matplotlib',
+    'visualization_msgs',
+    'std_msgs',
 ]
 
 def _config_files():
@@ -138,7 +140,7 @@ def test_installed_simulate_help_runs(colcon_install):
 
 @pytest.mark.parametrize('name', ['plant', 'controller', 'reference', 'recorder', 'evaluate',
                                   'sil', 'replay', 'simulate', 'vessel_bridge', 'fake_vessel',
-                                  'frame_adapter'])
+                                  'frame_adapter', 'foxglove', 'viz'])
 def test_install_has_node_executables(colcon_install, name):
     exe = colcon_install / PKG / 'lib' / PKG / name
     assert exe.is_file() and os.access(exe, os.X_OK), f'{exe} missing or not executable'

@@ -2,8 +2,9 @@
 
 rclpy's generic (de)serialization costs about 70 us per Odometry and 30 us per small stamped
 message here (rclpy performance notes); these fixed layouts take a few microseconds with
-:mod:`struct`. They cover exactly nav_msgs/Odometry (decode) and geometry_msgs/WrenchStamped
-and Vector3Stamped (encode); the tests check them against what rclpy serializes and
+:mod:`struct`. They cover exactly nav_msgs/Odometry, geometry_msgs/WrenchStamped and
+Vector3Stamped (both ways), rosgraph_msgs/Clock, and nav_msgs/Path (encode; the viewer's
+tracks, thousands of poses); the tests check them against what rclpy serializes and
 deserializes. Used with raw subscriptions and ``publish(bytes)``.
 """
 
@@ -11,7 +12,7 @@ from __future__ import annotations
 
 import struct
 
-from mass_sim.kinematics import Vec3
+from mass_sim.kinematics import Vec3, yaw_to_quaternion
 from mass_sim.measurement import OdometrySample
 from mass_sim.timing import NANOSECONDS
 
@@ -137,3 +138,72 @@ class OdometryEncoder:
                                     sample.qw), _ZERO_COVARIANCE,
                          _TWIST.pack(sample.u, sample.v, 0.0, 0.0, 0.0, sample.r),
                          _ZERO_COVARIANCE))
+
+
+def decode_vector3(data: bytes) -> tuple[int, str, Vec3]:
+    """(stamp [ns], frame_id, (x, y, z)) of a serialized Vector3Stamped."""
+    try:
+        body, stamp_ns, frame_id, offset = _header(data)
+        vector = _VECTOR.unpack_from(body, _align(offset, 8))
+    except struct.error as error:
+        raise ValueError(f"truncated Vector3Stamped: {error}") from None
+    return stamp_ns, frame_id, vector
+
+
+def _padding(offset: int, size: int) -> bytes:
+    return b"\x00" * (_align(offset, size) - offset)
+
+
+class PathEncoder:
+    """Serializes nav_msgs/Path with one frame_id (header and every pose) and planar poses.
+
+    Poses are appended; each is serialized once, where it lands in the message (CDR aligns
+    to the payload's start), so a long path costs one join per message.
+    """
+
+    def __init__(self, frame_id: str) -> None:
+        self._frame = frame_id.encode("utf-8") + b"\x00"
+        header_end = 12 + len(self._frame)
+        self._head = _LENGTH.pack(len(self._frame)) + self._frame + _padding(header_end, 4)
+        self._poses_at = _align(header_end, 4) + 4  # after the sequence length
+        self.clear()
+
+    def clear(self) -> None:
+        """No poses."""
+        self._chunks: list[bytes] = []
+        self._end = self._poses_at
+
+    def __len__(self) -> int:
+        return len(self._chunks)
+
+    def append(self, stamp_ns: int, x: float, y: float, yaw: float) -> None:
+        """One geometry_msgs/PoseStamped at (x, y, 0) [m], heading ``yaw`` [rad] about z."""
+        frame_end = self._end + 12 + len(self._frame)
+        qx, qy, qz, qw = yaw_to_quaternion(yaw)
+        self._chunks.append(b"".join((
+            _STAMP.pack(*divmod(stamp_ns, NANOSECONDS)), _LENGTH.pack(len(self._frame)),
+            self._frame, _padding(frame_end, 8), _POSE.pack(x, y, 0.0, qx, qy, qz, qw))))
+        self._end = _align(frame_end, 8) + _POSE.size  # 8-aligned: the next starts aligned
+
+    def encode(self, stamp_ns: int) -> bytes:
+        """The serialized message (with the CDR encapsulation header)."""
+        return b"".join((ENCAPSULATION_LE, _STAMP.pack(*divmod(stamp_ns, NANOSECONDS)),
+                         self._head, _LENGTH.pack(len(self._chunks)), *self._chunks))
+
+
+def encode_transforms(stamp_ns: int,
+                      transforms: list[tuple[str, str, Vec3, tuple[float, ...]]]) -> bytes:
+    """A tf2_msgs/TFMessage of (parent frame, child frame, translation [m], rotation (x, y,
+    z, w)) entries, all stamped ``stamp_ns``: what ``/tf_static`` carries."""
+    parts = [ENCAPSULATION_LE, _LENGTH.pack(len(transforms))]
+    offset = 4
+    for parent, child, translation, rotation in transforms:
+        parts.append(_STAMP.pack(*divmod(stamp_ns, NANOSECONDS)))  # offset is 4-aligned here
+        offset += _STAMP.size
+        for text in (parent, child):
+            encoded = text.encode("utf-8") + b"\x00"
+            parts += [_padding(offset, 4), _LENGTH.pack(len(encoded)), encoded]
+            offset = _align(offset, 4) + 4 + len(encoded)
+        parts += [_padding(offset, 8), _POSE.pack(*translation, *rotation)]
+        offset = _align(offset, 8) + _POSE.size
+    return b"".join(parts)

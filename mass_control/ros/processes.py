@@ -24,6 +24,8 @@ MODULES = {
     "controller": "mass_control.nodes.controller",
     "reference": "mass_control.nodes.reference",
     "recorder": "mass_control.nodes.recorder",
+    "foxglove": "mass_control.nodes.foxglove",
+    "viz": "mass_control.nodes.viz",
 }
 
 
