@@ -3,7 +3,7 @@
 Publishes, in ``world_ned`` (x north, y east, z down; docs/decisions.md, "Viewers"):
 
 - ``viz/markers`` (visualization_msgs/MarkerArray, every ``1 / rate_hz``): the hull outline
-  at the latest odometry pose (length and beam from the scenario's vessel file), arrows from
+  at the latest odometry pose (the ``hull`` section of the scenario's vessel file), arrows from
   the ship for the commanded wrench (``wrench``, body frame, turned into the earth frame),
   the environmental force (``environment_wrench_topic``, earth frame) and the wind and
   current velocities (``wind_topic``, ``current_topic``, Vector3Stamped in the earth frame);
@@ -94,11 +94,11 @@ class VizNode(Node):
     def __init__(self) -> None:
         super().__init__("viz")
         self.params = p = declare_parameters(self, VIZ_PARAMETERS)
-        vessel = load_scenario(p["scenario"]).plant.vessel
-        if vessel.length_m is None or vessel.beam_m is None:
-            raise ConfigurationError(f"viz: the vessel of scenario {p['scenario']!r} has no "
-                                     "length_m and beam_m to draw its hull")
-        self.outline = hull_outline(vessel.length_m, vessel.beam_m)
+        hull = load_scenario(p["scenario"]).plant.hull
+        if hull.length_m is None or hull.beam_m is None:
+            raise ConfigurationError(f"viz: the vessel file of scenario {p['scenario']!r} has "
+                                     "no hull.length_m and hull.beam_m to draw the hull")
+        self.outline = hull_outline(hull.length_m, hull.beam_m)
         spacing_ns = round(p["path_spacing"] * NANOSECONDS)
         self.track = DecimatedPath(p["frame_id"], spacing_ns, p["max_path_points"])
         self.reference = DecimatedPath(p["frame_id"], spacing_ns, p["max_path_points"])
