@@ -3,7 +3,7 @@ processes on a DDS domain of their own (this host only), the controller activate
 lifecycle services, the run recorded to a rosbag2 bag, then every bag evaluated.
 
     python -m mass_control.sil --laws cst,st_tde,ast_tde --mode lockstep --duration 100 \\
-        --out runs/NAME [--odometry-rate HZ] [--scenario NAME] [--json]
+        --out runs/NAME [--odometry-rate HZ] [--scenario NAME] [--json] [--foxglove [PORT]]
 
 Every node gets the scenario (``-p scenario:=NAME``) and nothing else of it: each builds its
 own part through :mod:`mass_control.scenario`, so a lockstep run is the offline ``simulate``
@@ -28,7 +28,7 @@ from mass_control.analysis.tables import comparison_table
 from mass_control.bag.reader import BagError
 from mass_control.evaluate import evaluate_to_report
 from mass_control.laws import LAW_NAMES
-from mass_control.ros.processes import NodeGroup
+from mass_control.ros.processes import NodeGroup, port_unavailable
 from mass_control.ros.progress import progress_bar, show
 from mass_control.ros.run_monitor import SilMonitor
 from mass_control.scenario import add_override_arguments, load_scenario, override_values
@@ -81,11 +81,17 @@ def run_law(law: str, index: int, args: argparse.Namespace) -> Path:
         monitor.wait_for_graph({("publishers", "wrench"): 1, ("subscribers", "wrench"): 1,
                                 ("subscribers", "odom"): 1,
                                 ("publishers", "reference"): 1}, STARTUP_TIMEOUT_S)
+        if args.foxglove is not None:  # the viz node's odometry subscription: a third one
+            group.start("viz", "viz", *scenario)
+        odometry_subscribers = 2 if args.foxglove is None else 3
         plant = group.start("plant", "plant", "-p", f"mode:={args.mode}",
                             "-p", f"duration:={args.duration}", *scenario,
                             *plant_override_arguments(args),
-                            "-p", "wait_for_subscribers:=2",
+                            "-p", f"wait_for_subscribers:={odometry_subscribers}",
                             "-p", f"odometry_rate_hz:={args.odometry_rate}", *start)
+        if args.foxglove is not None:  # after the plant saw the recorder: no race for it
+            monitor.wait_for_graph({("subscribers", "odom"): 3}, STARTUP_TIMEOUT_S)
+            group.start("foxglove", "foxglove", "-p", f"port:={args.foxglove}")
         limit_s = STARTUP_TIMEOUT_S + (args.duration / LOCKSTEP_MIN_RATE * 1000.0 if lockstep
                                        else args.duration + 10.0)
         deadline = time.monotonic() + limit_s
@@ -122,6 +128,9 @@ def _parser() -> argparse.ArgumentParser:
                         help="run directory (must not hold bags of the same laws)")
     add_override_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the JSON document only")
+    parser.add_argument("--foxglove", type=int, nargs="?", const=8765, metavar="PORT",
+                        help="serve each run live to Foxglove on ws://127.0.0.1:PORT (8765), "
+                             "with the viz node's markers and tracks (docs/visualization.md)")
     return parser
 
 
@@ -141,6 +150,9 @@ def main(argv: list[str] | None = None) -> int:
     if unknown or not laws or args.duration <= 0.0:
         print(f"sil: error: --laws must name some of {list(LAW_NAMES)} (got {args.laws!r}) "
               f"and --duration must be > 0 (got {args.duration})", file=sys.stderr)
+        return 2
+    if args.foxglove is not None and (reason := port_unavailable(args.foxglove)):
+        print(f"sil: error: --foxglove {args.foxglove}: {reason}", file=sys.stderr)
         return 2
     try:
         loaded = load_scenario(args.scenario, override_values(args))  # refused here, first

@@ -20,7 +20,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from mass_control.messages.cdr import PathEncoder
 from mass_control.messages.convert import time_from_ns
 from mass_sim.frames import NED_FROM_ENU_Q
-from mass_sim.kinematics import Vec3, earth_from_body
+from mass_sim.kinematics import Vec3, earth_from_body, wrap_to_pi
 
 Point2 = tuple[float, float]
 # The static transform of the viewers: world_ned in the ENU frame map (rotation pi about
@@ -84,6 +84,11 @@ def _marker(stamp: object, frame_id: str, namespace: str, kind: int,
     marker.pose.orientation.w = 1.0
     marker.color = ColorRGBA(r=color[0], g=color[1], b=color[2], a=1.0)
     return marker
+
+
+def tracking_error(pose: Vec3, desired: Vec3) -> Vec3:
+    """(x - x_d, y - y_d, psi - psi_d wrapped to [-pi, pi)) [m, m, rad], for plotting."""
+    return (pose[0] - desired[0], pose[1] - desired[1], wrap_to_pi(pose[2] - desired[2]))
 
 
 def commanded_force_earth(psi: float, tau_body: Vec3) -> Point2:

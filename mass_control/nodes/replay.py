@@ -3,6 +3,7 @@ here).
 
     python -m mass_control.nodes.replay BAG [--rate R] [--loop] [--topics T ...] [--start-offset S]
                                       [--clock] [--remap FROM:=TO ...] [--wait S] [--quiet]
+                                      [--foxglove [PORT]]
 
 Each message is published as the serialized CDR bytes the bag holds (``publish(bytes)``, no
 decode and re-encode), on its recorded topic (or its ``--remap`` target) with its recorded
@@ -19,6 +20,9 @@ likewise, the largest depth; 10 where unknown or 0).
 stderr (a bar on a terminal, one line a second otherwise). Ctrl-C stops (exit 130), SIGTERM too
 (exit 0).
 
+``--foxglove [PORT]`` also starts the viz node and the Foxglove server (docs/visualization.md)
+on this process's domain and stops them at the end.
+
 Exit codes: 0 done, 2 the bag cannot be read (missing, truncated or corrupt: one line naming
 where, with the recovery hint where it helps), bad arguments or a message type that is not
 installed, 130 interrupted.
@@ -28,7 +32,9 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import os
 import sys
+import tempfile
 import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
@@ -42,6 +48,7 @@ from mass_control.bag.reader import (
     normalize_topic,
 )
 from mass_control.messages.classes import UnknownMessageTypeError, message_class
+from mass_control.ros.processes import NodeGroup, port_unavailable
 from mass_control.ros.progress import progress_bar, show
 from mass_sim.interrupt import interruptible
 from mass_sim.timing import NANOSECONDS
@@ -311,6 +318,9 @@ def build_parser() -> argparse.ArgumentParser:
                              "(0: recorded); a deep history lets a loaded subscriber lose "
                              "nothing")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
+    parser.add_argument("--foxglove", type=int, nargs="?", const=8765, metavar="PORT",
+                        help="also serve the replay to Foxglove on ws://127.0.0.1:PORT (8765), "
+                             "with the viz node's markers and tracks (docs/visualization.md)")
     return parser
 
 
@@ -328,6 +338,19 @@ def _check_args(args: argparse.Namespace) -> None:
         raise ReplayError(f"--depth must be >= 0, got {args.depth}", EXIT_USAGE)
     if not (args.wait_timeout >= 0 and args.wait_timeout < float("inf")):
         raise ReplayError(f"--wait-timeout must be >= 0, got {args.wait_timeout}", EXIT_USAGE)
+    if args.foxglove is not None and (reason := port_unavailable(args.foxglove)):
+        raise ReplayError(f"--foxglove {args.foxglove}: {reason}", EXIT_USAGE)
+
+
+def start_viewers(port: int) -> NodeGroup:
+    """The viz node and the Foxglove server on this process's DDS domain (this host), their
+    output in a temporary directory."""
+    log_dir = Path(tempfile.mkdtemp(prefix="replay-foxglove-"))
+    viewers = NodeGroup(int(os.environ.get("ROS_DOMAIN_ID", "0")), log_dir)
+    viewers.start("viz", "viz")
+    viewers.start("foxglove", "foxglove", "-p", f"port:={port}")
+    print(f"{PROG}: Foxglove on ws://127.0.0.1:{port} (logs in {log_dir})", file=sys.stderr)
+    return viewers
 
 
 def run(args: argparse.Namespace) -> int:
@@ -352,8 +375,10 @@ def run(args: argparse.Namespace) -> int:
         # main's handlers (KeyboardInterrupt, mass_sim.interrupt): nothing here spins an
         # executor.
         rclpy.init(args=["--ros-args"], signal_handler_options=SignalHandlerOptions.NO)
-        player = None
+        player = viewers = None
         try:
+            if args.foxglove is not None:
+                viewers = start_viewers(args.foxglove)
             player = Player(plans, args)
             if args.wait > 0:
                 time.sleep(args.wait)
@@ -373,6 +398,8 @@ def run(args: argparse.Namespace) -> int:
         finally:
             if player is not None:
                 player.close()
+            if viewers is not None:
+                viewers.stop_all()
             rclpy.try_shutdown()
     return EXIT_OK
 

@@ -8,6 +8,9 @@ Publishes, in ``world_ned`` (x north, y east, z down; docs/decisions.md, "Viewer
   the environmental force (``environment_wrench_topic``, earth frame) and the wind and
   current velocities (``wind_topic``, ``current_topic``, Vector3Stamped in the earth frame);
   an arrow whose topic has no publisher is simply not drawn;
+- ``viz/tracking_error`` (geometry_msgs/Vector3Stamped, with each marker frame that has a
+  reference at its stamp): e = (x - x_d, y - y_d, psi - psi_d) [m, m, rad], the yaw error
+  wrapped to [-pi, pi) (a view; the metrics keep the continuous one, docs/decisions.md);
 - ``viz/track`` and ``viz/reference_path`` (nav_msgs/Path, every ``1 / path_rate_hz``): the
   travelled track and the reference's points, at least ``path_spacing`` seconds of stamp
   time apart, at most ``max_path_points`` (then thinned by half).
@@ -30,7 +33,13 @@ from rclpy.subscription import Subscription
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import MarkerArray
 
-from mass_control.messages.cdr import decode_odometry, decode_vector3, decode_wrench
+from mass_control.messages.cdr import (
+    StampedEncoder,
+    decode_odometry,
+    decode_vector3,
+    decode_wrench,
+    encode_vector3,
+)
 from mass_control.messages.convert import reference_points
 from mass_control.messages.viz import (
     Arrow,
@@ -38,7 +47,9 @@ from mass_control.messages.viz import (
     commanded_force_earth,
     hull_outline,
     marker_array,
+    tracking_error,
 )
+from mass_control.reference.horizon import ReferenceHorizon
 from mass_control.ros.node_main import run_node
 from mass_control.ros.parameters import ParameterSpec, declare_parameters, scenario_parameter
 from mass_control.ros.qos import REFERENCE_QOS
@@ -109,7 +120,10 @@ class VizNode(Node):
             key: self.create_subscription(kind, p[key], never_called, qos, raw=True,
                                           callback_group=group)
             for key, (kind, qos) in INPUTS.items()}
+        self.horizon: ReferenceHorizon | None = None
         self.marker_publisher = self.create_publisher(MarkerArray, "viz/markers", 10)
+        self.error_publisher = self.create_publisher(Vector3Stamped, "viz/tracking_error", 10)
+        self._error_encoder = StampedEncoder(p["frame_id"], 3)
         self.track_publisher = self.create_publisher(Path, "viz/track", PATH_QOS)
         self.reference_publisher = self.create_publisher(Path, "viz/reference_path", PATH_QOS)
         self.path_period_ns = round(NANOSECONDS / p["path_rate_hz"])
@@ -129,9 +143,10 @@ class VizNode(Node):
             self.pose = (stamp_ns, pose)
             self.paths_changed |= self.track.offer(stamp_ns, pose)
         if (data := self.newest("reference_topic")) is not None:
-            message = deserialize_message(data, MultiDOFJointTrajectory)
-            for point in reference_points(message):
+            points = reference_points(deserialize_message(data, MultiDOFJointTrajectory))
+            for point in points:
                 self.paths_changed |= self.reference.offer(point.stamp_ns, point.position)
+            self.horizon = ReferenceHorizon(points) if points else None
         scales = {"force": self.params["force_scale"], "velocity": self.params["velocity_scale"]}
         for key, name, unit in (("wrench_topic", "wrench", "force"),
                                 ("environment_wrench_topic", "environment_force", "force"),
@@ -161,6 +176,10 @@ class VizNode(Node):
         stamp_ns, pose = self.pose
         self.marker_publisher.publish(marker_array(stamp_ns, self.params["frame_id"], pose,
                                                    self.outline, self.arrows))
+        reference = self.horizon.sample(stamp_ns) if self.horizon is not None else None
+        if reference is not None:
+            self.error_publisher.publish(encode_vector3(
+                self._error_encoder, stamp_ns, tracking_error(pose, reference[0])))
         if self.paths_changed and now_ns >= self.next_path_ns:
             self.track_publisher.publish(self.track.encode(stamp_ns))
             self.reference_publisher.publish(self.reference.encode(stamp_ns))

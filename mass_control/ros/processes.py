@@ -12,6 +12,7 @@ import ctypes
 import ctypes.util
 import os
 import signal
+import socket
 import subprocess
 import sys
 from pathlib import Path
@@ -60,6 +61,19 @@ def _prepare_child() -> None:
         libc.prctl(PR_SET_PDEATHSIG, signal.SIGINT)
     except (OSError, AttributeError):
         pass
+
+
+def port_unavailable(port: int) -> str | None:
+    """Why the Foxglove server could not listen on 127.0.0.1:``port`` (None: it can)."""
+    if not 0 < port < 65536:
+        return "a TCP port is 1..65535"
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            probe.bind(("127.0.0.1", port))
+        except OSError as error:
+            return f"cannot listen there ({error.strerror})"
+    return None
 
 
 def stop_process(process: subprocess.Popen, grace_s: float = 10.0) -> int | None:
