@@ -8,22 +8,24 @@ import math
 
 import pytest
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Vector3Stamped, WrenchStamped
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
+from nav_msgs.msg import Odometry, Path
 from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
 
 from mass_control.messages.cdr import (
     OdometryEncoder,
+    PathEncoder,
     StampedEncoder,
     decode_odometry,
+    decode_vector3,
     decode_wrench,
     encode_clock,
     encode_vector3,
     encode_wrench,
 )
 from mass_control.messages.convert import time_from_ns
-from mass_sim.kinematics import Vec3
+from mass_sim.kinematics import Vec3, yaw_to_quaternion
 from mass_sim.measurement import OdometrySample
 
 SAMPLE = OdometrySample(12.5, -3.25, 0.0, 0.0, math.sin(0.4), math.cos(0.4), 1.2, -0.3, 0.05)
@@ -124,3 +126,36 @@ def test_decode_wrench_reads_what_rclpy_serializes():
 def test_encoded_clock_is_what_rclpy_reads():
     assert deserialize_message(encode_clock(12_345_678_901), Clock).clock == Time(
         sec=12, nanosec=345_678_901)
+
+
+@pytest.mark.parametrize("frame", ["world_ned", "m", "abcdefg", ""])
+def test_encoded_path_is_what_rclpy_reads(frame):
+    """Every alignment of the header and pose strings: 0..3 bytes of padding occur."""
+    poses = [(k * 200_000_001, 1.5 * k, -2.0 * k, 0.3 * k - 1.0) for k in range(7)]
+    encoder = PathEncoder(frame)
+    expected = Path()
+    expected.header.frame_id = frame
+    expected.header.stamp = time_from_ns(9_000_000_007)
+    for stamp_ns, x, y, yaw in poses:
+        encoder.append(stamp_ns, x, y, yaw)
+        pose = PoseStamped()
+        pose.header.frame_id, pose.header.stamp = frame, time_from_ns(stamp_ns)
+        pose.pose.position.x, pose.pose.position.y = x, y
+        q = pose.pose.orientation
+        q.x, q.y, q.z, q.w = yaw_to_quaternion(yaw)
+        expected.poses.append(pose)
+    data = encoder.encode(9_000_000_007)
+    assert len(data) == len(serialize_message(expected))
+    assert deserialize_message(data, Path) == expected
+    encoder.clear()
+    assert deserialize_message(encoder.encode(1), Path).poses == []
+
+
+def test_decode_vector3_reads_what_rclpy_serializes():
+    message = Vector3Stamped()
+    message.header.frame_id, message.header.stamp = "world_ned", time_from_ns(3_000_000_017)
+    message.vector.x, message.vector.y, message.vector.z = 1.25, -2.5, 0.125
+    assert decode_vector3(serialize_message(message)) == (3_000_000_017, "world_ned",
+                                                          (1.25, -2.5, 0.125))
+    with pytest.raises(ValueError):
+        decode_vector3(serialize_message(message)[:-8])
