@@ -35,7 +35,9 @@ class FoxgloveClient:
         self.connection = _connect_retrying(f"ws://127.0.0.1:{port}", timeout_s)
         self.server_info: dict[str, Any] | None = None
         self.channels: dict[int, dict[str, Any]] = {}  # id -> channel, every one advertised
-        self.received: dict[int, list[tuple[float, int, bytes]]] = {}  # sub id -> (t, log, data)
+        # subscription id -> (client receive time, server log time [ns, wall clock], payload)
+        self.received: dict[int, list[tuple[int, int, bytes]]] = {}
+        self.closed = False
         self._subscriptions: dict[int, int] = {}  # subscription id -> channel id
 
     def close(self) -> None:
@@ -45,12 +47,13 @@ class FoxgloveClient:
     def pump(self, duration_s: float) -> None:
         """Read frames for ``duration_s`` (or until the server closes the connection)."""
         end = time.monotonic() + duration_s
-        while (remaining := end - time.monotonic()) > 0:
+        while not self.closed and (remaining := end - time.monotonic()) > 0:
             try:
                 frame = self.connection.recv(timeout=remaining)
             except TimeoutError:
                 return
             except ConnectionClosed:
+                self.closed = True
                 return
             self._handle(frame)
 
@@ -58,8 +61,8 @@ class FoxgloveClient:
         """Read frames until ``condition()`` holds or ``timeout_s`` passed; whether it held."""
         end = time.monotonic() + timeout_s
         while not condition():
-            if time.monotonic() >= end:
-                return False
+            if time.monotonic() >= end or self.closed:
+                return condition()
             self.pump(min(0.1, end - time.monotonic()))
         return True
 
@@ -74,7 +77,7 @@ class FoxgloveClient:
         if frame and frame[0] == MESSAGE_DATA:
             _, subscription, log_ns = _MESSAGE_HEADER.unpack_from(frame, 0)
             self.received.setdefault(subscription, []).append(
-                (time.monotonic(), log_ns, bytes(frame[_MESSAGE_HEADER.size:])))
+                (time.time_ns(), log_ns, bytes(frame[_MESSAGE_HEADER.size:])))
 
     def channel(self, topic: str) -> dict[str, Any] | None:
         """The advertised channel of ``topic`` (None: not advertised)."""
@@ -107,7 +110,7 @@ def _connect_retrying(uri: str, timeout_s: float) -> ClientConnection:
     end = time.monotonic() + timeout_s
     while True:
         try:
-            return connect(uri, subprotocols=list(SUBPROTOCOLS), open_timeout=2.0,
+            return connect(uri, subprotocols=list(SUBPROTOCOLS), open_timeout=2.0, legacy=True,
                            max_size=None, proxy=None, compression=None)
         except OSError:
             if time.monotonic() >= end:
