@@ -3,11 +3,13 @@
 from ros_harness import REPO
 
 from mass_control.nodes.controller import parameter_names
+from mass_control.nodes.foxglove import FOXGLOVE_PARAMETERS
 from mass_control.nodes.frame_adapter import ADAPTER_PARAMETERS
 from mass_control.nodes.plant import plant_parameters
 from mass_control.nodes.recorder import RECORDER_PARAMETERS
 from mass_control.nodes.reference import REFERENCE_PARAMETERS
 from mass_control.nodes.vessel_bridge import BRIDGE_PARAMETERS
+from mass_control.nodes.viz import VIZ_PARAMETERS
 from mass_control.scenario import load_scenario
 
 
@@ -17,6 +19,7 @@ def test_every_node_parameter_is_documented():
     names |= {spec.name for spec in plant_parameters(1000.0)}
     names |= {spec.name for spec in REFERENCE_PARAMETERS}
     names |= {spec.name for spec in RECORDER_PARAMETERS}
+    names |= {spec.name for spec in [*VIZ_PARAMETERS, *FOXGLOVE_PARAMETERS]}
     missing = sorted(name for name in names if f"`{name}`" not in page)
     assert not missing, f"docs/nodes.md does not mention {missing}"
 

@@ -1,6 +1,6 @@
 """The live view as a Foxglove client sees it: ``sil --foxglove`` and ``replay --foxglove``.
 
-A WebSocket client (test/foxglove_client.py) connects as the Foxglove app does, reads the
+A WebSocket client (bench/foxglove_client.py) connects as the Foxglove app does, reads the
 server info and the advertised channels, subscribes and decodes the CDR messages from the
 advertised ``ros2msg`` schema alone. Every process runs in a session of its own, under a hard
 timeout, on a DDS domain of its own (this host only), and is stopped by pid.
@@ -15,9 +15,9 @@ import sys
 from pathlib import Path
 
 import pytest
-from foxglove_client import FoxgloveClient
 from ros_harness import REPO, child_env, unique_domain_id
 
+from bench.foxglove_client import FoxgloveClient
 from mass_control.analysis.summary import run_summary
 from mass_control.bag.msg_definitions import message_definition
 from mass_control.bag.reader import BagReader, read_messages

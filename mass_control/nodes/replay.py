@@ -20,8 +20,9 @@ likewise, the largest depth; 10 where unknown or 0).
 stderr (a bar on a terminal, one line a second otherwise). Ctrl-C stops (exit 130), SIGTERM too
 (exit 0).
 
-``--foxglove [PORT]`` also starts the viz node and the Foxglove server (docs/visualization.md)
-on this process's domain and stops them at the end.
+``--foxglove [PORT]`` also starts the Foxglove server and, for a bag without the viz node's
+topics, the viz node (docs/visualization.md) on this process's domain, and stops them at the
+end.
 
 Exit codes: 0 done, 2 the bag cannot be read (missing, truncated or corrupt: one line naming
 where, with the recovery hint where it helps), bad arguments or a message type that is not
@@ -57,6 +58,7 @@ PROG = "replay"
 EXIT_OK, EXIT_BAG_ERROR, EXIT_USAGE = 0, 2, 2
 DEFAULT_DEPTH = 10
 CLOCK_PERIOD_S = 0.01  # 100 Hz
+VIZ_NAMESPACE = "/viz/"  # the viz node's topics
 
 
 class ReplayError(Exception):
@@ -342,12 +344,14 @@ def _check_args(args: argparse.Namespace) -> None:
         raise ReplayError(f"--foxglove {args.foxglove}: {reason}", EXIT_USAGE)
 
 
-def start_viewers(port: int) -> NodeGroup:
-    """The viz node and the Foxglove server on this process's DDS domain (this host), their
+def start_viewers(port: int, drawn: bool) -> NodeGroup:
+    """The Foxglove server on this process's DDS domain (this host) and, unless the bag holds
+    the viz topics already (``drawn``: recorded by ``sil --foxglove``), the viz node; their
     output in a temporary directory."""
     log_dir = Path(tempfile.mkdtemp(prefix="replay-foxglove-"))
     viewers = NodeGroup(int(os.environ.get("ROS_DOMAIN_ID", "0")), log_dir)
-    viewers.start("viz", "viz")
+    if not drawn:
+        viewers.start("viz", "viz")
     viewers.start("foxglove", "foxglove", "-p", f"port:={port}")
     print(f"{PROG}: Foxglove on ws://127.0.0.1:{port} (logs in {log_dir})", file=sys.stderr)
     return viewers
@@ -378,7 +382,8 @@ def run(args: argparse.Namespace) -> int:
         player = viewers = None
         try:
             if args.foxglove is not None:
-                viewers = start_viewers(args.foxglove)
+                viewers = start_viewers(args.foxglove, drawn=any(
+                    plan.output.startswith(VIZ_NAMESPACE) for plan in plans))
             player = Player(plans, args)
             if args.wait > 0:
                 time.sleep(args.wait)

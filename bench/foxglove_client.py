@@ -1,4 +1,4 @@
-"""A Foxglove WebSocket client for tests, as the Foxglove app speaks it.
+"""A Foxglove WebSocket client for tests and benchmarks, as the Foxglove app speaks it.
 
 The protocol is ``foxglove.websocket.v1``'s; the Foxglove SDK (and foxglove_bridge 3.x on
 Jazzy) names it ``foxglove.sdk.v1`` in the handshake, so the client offers both names, as the
