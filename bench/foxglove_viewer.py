@@ -1,14 +1,15 @@
-"""The control loop with and without a Foxglove viewer attached: realtime ``sil`` runs.
+"""The control loop with and without a Foxglove viewer attached: realtime runs over DDS.
 
     python -m bench.foxglove_viewer [--duration 20] [--law ast_tde] [--pairs 1]
 
-Runs ``sil --mode realtime`` ``--pairs`` times each way, alternating: without a viewer, and
-with ``--foxglove`` and a client (bench/foxglove_client.py) subscribed to every channel for
-the whole run. Prints a markdown table for docs/visualization.md: per run the plant's
-same-step closure (the share of samples whose wrench was applied in their own 1 ms step),
-its period error p99 and missed ticks (its summary line), and what the client received per
-second on ``/odom`` and in total. Every process runs under sil's own deadlines; the client's
-waits are bounded.
+Runs plant (realtime, 1 kHz), reference and controller as node processes ``--pairs`` times
+each way, alternating: without a viewer, and with the viz node, the Foxglove server and a
+client (bench/foxglove_client.py) subscribed to every channel for the whole run (what
+``sil --foxglove`` adds, without the recorder). Prints a markdown table for
+docs/visualization.md: per run the plant's same-step closure (the share of samples whose
+wrench was applied in their own 1 ms step), its period error p99 and missed ticks (its
+summary line), and what the client received per second on ``/odom`` and in total. Every
+process is stopped by pid at the end (SIGINT, then SIGKILL); every wait is bounded.
 """
 
 from __future__ import annotations
@@ -17,7 +18,6 @@ import argparse
 import json
 import os
 import socket
-import subprocess
 import sys
 import tempfile
 import threading
@@ -27,8 +27,9 @@ from pathlib import Path
 from typing import Any
 
 from bench.foxglove_client import FoxgloveClient
+from mass_control.ros.processes import NodeGroup
 
-REPO = Path(__file__).resolve().parents[1]
+START_MARGIN_S = 40.0  # wall seconds from launch to the run's first step
 
 
 def _free_port() -> int:
@@ -37,11 +38,17 @@ def _free_port() -> int:
         return probe.getsockname()[1]
 
 
-def _plant_summary(out: Path, law: str) -> dict[str, Any]:
-    for line in (out / "logs" / law / "plant.log").read_text().splitlines():
+def _plant_summary(log_dir: Path) -> dict[str, Any]:
+    for line in (log_dir / "plant.log").read_text().splitlines():
         if "summary {" in line:
             return json.loads(line.split("summary ", 1)[1])
-    raise RuntimeError(f"no plant summary in {out}/logs/{law}/plant.log")
+    raise RuntimeError(f"no plant summary in {log_dir}/plant.log")
+
+
+def _cpu_s(pid: int) -> float:
+    """User + system CPU time [s] of a running process so far (/proc/<pid>/stat)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def _watch(port: int, until: threading.Event, result: dict[str, Any]) -> None:
@@ -62,31 +69,51 @@ def _watch(port: int, until: threading.Event, result: dict[str, Any]) -> None:
                   channels=len(subscribed), seconds=elapsed)
 
 
-def run(law: str, duration: float, viewer: bool) -> dict[str, Any]:
-    """One realtime sil run; the plant's figures and, with ``viewer``, the client's."""
-    out = Path(tempfile.mkdtemp(prefix="bench-foxglove-")) / "run"
-    port = _free_port()
-    command = [sys.executable, "-m", "mass_control.sil", "--laws", law, "--mode", "realtime",
-               "--duration", str(duration), "--out", str(out), "--json"]
+def run(law: str, duration: float, viewer: bool, index: int) -> dict[str, Any]:
+    """One realtime run of plant, reference and controller (and, with ``viewer``, the viz
+    node, the Foxglove server and a client); the plant's figures and the client's.
+
+    Every node is started at once and the run begins at a wall time ``START_MARGIN_S`` ahead
+    (plant and reference ``start_time``): under load the nodes' start-up takes tens of
+    seconds, and a start time already passed would leave the reference behind the odometry.
+    """
+    domain = 10 + (os.getpid() * 7 + index * 13) % 90
+    log_dir = Path(tempfile.mkdtemp(prefix="bench-foxglove-"))
+    group = NodeGroup(domain, log_dir)
+    start_wall = round(time.time() + START_MARGIN_S, 3)
+    start = ["-p", f"start_time:={start_wall}"]
     client: dict[str, Any] = {}
     done = threading.Event()
     watcher = None
-    if viewer:
-        command += ["--foxglove", str(port)]
-        watcher = threading.Thread(target=_watch, args=(port, done, client), daemon=True)
-        watcher.start()
-    result = subprocess.run(command, cwd=REPO, capture_output=True, text=True,
-                            timeout=duration + 300, stdin=subprocess.DEVNULL, check=False,
-                            env={**os.environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"})
-    done.set()
-    if watcher is not None:
-        watcher.join(timeout=30)
-    if result.returncode != 0:
-        raise RuntimeError(f"sil failed ({result.returncode}): {result.stderr[-2000:]}")
-    plant = _plant_summary(out, law)
-    return {"viewer": viewer, "same_step": plant["same_step_fraction"],
-            "p99_us": plant.get("period_error_us", {}).get("p99"), "missed": plant["missed"],
-            **client}
+    try:
+        group.start("controller", "controller", "-p", f"law:={law}", "-p", "autostart:=true")
+        group.start("reference", "reference", *start)
+        if viewer:
+            port = _free_port()
+            group.start("viz", "viz")
+            group.start("foxglove", "foxglove", "-p", f"port:={port}")
+            watcher = threading.Thread(target=_watch, args=(port, done, client), daemon=True)
+            watcher.start()
+        plant = group.start("plant", "plant", "-p", "mode:=realtime", "-p",
+                            f"duration:={duration}", "-p",
+                            f"wait_for_subscribers:={2 if viewer else 1}", *start)
+        time.sleep(max(0.0, start_wall - time.time()))  # CPU from the run's first step on
+        started = time.monotonic()
+        cpu_before = {label: _cpu_s(process.pid) for label, process in group.processes.items()
+                      if label != "plant"}
+        plant.wait(timeout=START_MARGIN_S + duration + 60.0)
+        wall = time.monotonic() - started
+        cpu = {label: 100.0 * (_cpu_s(group.processes[label].pid) - before) / wall
+               for label, before in cpu_before.items()}
+    finally:
+        done.set()
+        if watcher is not None:
+            watcher.join(timeout=30)
+        group.stop_all()
+    plant_summary = _plant_summary(log_dir)
+    return {"viewer": viewer, "same_step": plant_summary["same_step_fraction"],
+            "p99_us": plant_summary["period_error_us"]["p99"],
+            "missed": plant_summary["missed"], "cpu": cpu, **client}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -97,19 +124,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--pairs", type=int, default=1)
     args = parser.parse_args(argv)
     load = os.getloadavg()[0]
-    rows = [run(args.law, args.duration, viewer) for _ in range(args.pairs)
-            for viewer in (False, True)]
-    print(f"{datetime.now(UTC):%Y-%m-%d}, {args.law}, realtime {args.duration:g} s, "
+    rows = [run(args.law, args.duration, viewer, 2 * pair + viewer)
+            for pair in range(args.pairs) for viewer in (False, True)]
+    print(f"{datetime.now(UTC):%Y-%m-%d}, {args.law}, realtime 1 kHz, {args.duration:g} s, "
           f"load average before {load:.1f}\n")
     print("| viewer | same-step closure | period error p99 [us] | missed ticks | "
-          "/odom at the client [msg/s] | channels, messages received |")
-    print("|---|---|---|---|---|---|")
+          "CPU controller / viz / foxglove [% of a core] | /odom at the client [msg/s] | "
+          "channels, messages received |")
+    print("|---|---|---|---|---|---|---|")
     for row in rows:
+        cpu = row["cpu"]
         client = (f"{row['odom_per_s']:.1f} | {row['channels']}, {row['total']}"
                   if row["viewer"] else "- | -")
         print(f"| {'Foxglove client, every channel' if row['viewer'] else 'none'} | "
-              f"{100 * row['same_step']:.1f} % | {row['p99_us']:.0f} | {row['missed']} | "
-              f"{client} |")
+              f"{100 * row['same_step']:.1f} % | {row['p99_us']:.1f} | {row['missed']} | "
+              f"{cpu['controller']:.0f} / {cpu.get('viz', 0.0):.0f} / "
+              f"{cpu.get('foxglove', 0.0):.0f} | {client} |")
     return 0
 
 

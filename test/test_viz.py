@@ -1,5 +1,5 @@
 """What the viewers draw and send, without DDS: hull, arrows, errors, tracks, the static
-transform, the Foxglove server's rate limit, and the layout file."""
+transform, the Foxglove server's rate limit and QoS, and the layout file."""
 
 import json
 import math
@@ -8,7 +8,9 @@ import pytest
 from geometry_msgs.msg import PoseStamped
 from mcap_ros2._dynamic import generate_dynamic
 from nav_msgs.msg import Path
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
+from rclpy.topic_endpoint_info import TopicEndpointInfo
 from ros_harness import REPO
 from visualization_msgs.msg import Marker
 
@@ -25,6 +27,8 @@ from mass_control.messages.viz import (
     tracking_error,
 )
 from mass_control.nodes.foxglove import TF_MESSAGE, TokenBucket, tf_message_definition
+from mass_control.ros.qos import CONTROL_QOS, REFERENCE_QOS
+from mass_control.ros.topic_sources import viewer_qos
 from tools.foxglove_layout import layout
 
 L, B = 1.255, 0.29  # CyberShip II, the paper's vessel (config/vessels/paper_mass.yaml)
@@ -128,3 +132,15 @@ def test_token_bucket_sends_a_burst_then_the_rate():
 def test_layout_file_is_what_the_tool_writes():
     path = REPO / "config" / "foxglove" / "mass_control.json"
     assert json.loads(path.read_text()) == json.loads(layout().to_json())
+
+
+def test_viewer_qos_latches_only_what_every_publisher_latches():
+    latched = TopicEndpointInfo(qos_profile=REFERENCE_QOS)
+    volatile = TopicEndpointInfo(qos_profile=CONTROL_QOS)
+    reference = viewer_qos([latched], depth=1)
+    assert (reference.reliability, reference.durability, reference.depth) == (
+        ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL, 1)
+    for publishers in ([volatile], [latched, volatile], []):
+        qos = viewer_qos(publishers, depth=3)
+        assert (qos.reliability, qos.durability, qos.history, qos.depth) == (
+            ReliabilityPolicy.BEST_EFFORT, DurabilityPolicy.VOLATILE, HistoryPolicy.KEEP_LAST, 3)

@@ -10,9 +10,10 @@ docs/decisions.md, "Viewers"). A topic is subscribed over DDS only while a clien
 to its channel.
 
 A viewer, not a recorder: the loop ticks at ``max_rate_hz``, takes what waited on keep-last
-``burst`` queues (best effort unless every publisher is transient local) and forwards at
-most ``max_rate_hz`` messages a second per topic (a token bucket ``burst`` deep: the
-newest go), so a 1 kHz topic reaches the client at the viewer's rate and never queues up.
+queues one deep per publisher (``/diagnostics`` has several; at most ``burst``; best effort
+unless every publisher is transient local) and forwards at most ``max_rate_hz`` messages a
+second per topic (a token bucket ``burst`` deep: the newest go), so a 1 kHz topic costs one
+take per tick, reaches the client at the viewer's rate and never queues up.
 Bound to ``127.0.0.1`` unless ``address`` says otherwise. Exit: 0 on Ctrl-C; 2 with one
 line for a bad parameter or an address or port it cannot bind.
 """
@@ -63,8 +64,8 @@ FOXGLOVE_PARAMETERS: list[ParameterSpec] = [
                    "topic of the graph", kind="str_list"),
     ParameterSpec("max_rate_hz", 100.0, "most messages a second per topic to a client, and "
                   "the loop's rate [Hz]", strictly_positive=True),
-    ParameterSpec("burst", 5, "messages a topic may send at once (token bucket and keep-last "
-                  "depth)", kind="int", minimum=1),
+    ParameterSpec("burst", 5, "messages a topic may send at once (token bucket depth; also "
+                  "the most kept per topic between ticks)", kind="int", minimum=1),
     ParameterSpec("discovery_period", 0.5, "graph scan period for new topics [s]",
                   strictly_positive=True),
 ]
@@ -113,7 +114,10 @@ class FoxgloveNode(Node):
     def __init__(self) -> None:
         super().__init__("foxglove")
         self.params = p = declare_parameters(self, FOXGLOVE_PARAMETERS)
-        self.requested = set(p["topics"])
+        try:
+            self.requested = {self.resolve_topic_name(t) for t in p["topics"]}
+        except Exception as error:  # rclpy raises several kinds for an invalid name
+            raise ConfigurationError(f"parameter 'foxglove.topics': {error}") from None
         self.served: dict[str, ServedTopic] = {}
         self.skipped: set[str] = set()
         self._own_loop = OwnLoop()
@@ -158,7 +162,8 @@ class FoxgloveNode(Node):
     def follow_clients(self, topic: ServedTopic) -> None:
         """Subscribe over DDS while a client subscribes to the channel, not otherwise."""
         if topic.channel.has_sinks() and topic.subscription is None:
-            qos = viewer_qos(self.get_publishers_info_by_topic(topic.name), self.params["burst"])
+            publishers = self.get_publishers_info_by_topic(topic.name)
+            qos = viewer_qos(publishers, min(max(len(publishers), 1), self.params["burst"]))
             topic.subscription = self.create_subscription(
                 topic.msg_class, topic.name, never_called, qos, raw=True,
                 callback_group=self._own_loop)
