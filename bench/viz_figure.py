@@ -68,15 +68,18 @@ def main(argv: list[str] | None = None) -> int:
             elif len(xs) == 2:
                 axes.annotate("", xy=(xs[1], ys[1]), xytext=(xs[0], ys[0]),
                               arrowprops={"arrowstyle": "->", "color": color, "lw": 1.2})
+    for marker in snapshots[-1].markers:  # a legend entry per arrow, in its colour
+        if marker.ns != "hull":
+            axes.plot([], [], color=(marker.color.r, marker.color.g, marker.color.b),
+                      label=f"arrow: {marker.ns}")
     last = ns_from_time(snapshots[-1].markers[0].header.stamp) / NANOSECONDS
-    names = sorted({m.ns for m in snapshots[-1].markers} - {"hull"})
-    axes.set_title(f"{args.bag.name}: viz topics from the bag, t = 0..{last:.0f} s\n"
-                   f"hull every {args.every:g} s; arrows: {', '.join(names)}")
+    axes.set_title(f"{args.bag.name}: viz topics from the bag, t = 0..{last:.0f} s, "
+                   f"hull every {args.every:g} s")
     axes.set_xlabel("east y [m]")
     axes.set_ylabel("north x [m]")
     axes.set_aspect("equal")
     axes.grid(True, linewidth=0.3)
-    axes.legend(loc="upper right")
+    axes.legend(loc="lower right", fontsize=8)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     figure.savefig(args.out, dpi=110, bbox_inches="tight")
     print(f"wrote {args.out}")
