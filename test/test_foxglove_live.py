@@ -90,7 +90,7 @@ def test_sil_foxglove_streams_the_run_at_a_viewer_rate_and_changes_nothing(tmp_p
     client = None
     try:
         client = FoxgloveClient(port, timeout_s=150.0)
-        assert client.pump_until(lambda: client.channel("/odom") is not None, 60.0)
+        assert client.pump_until(lambda: {"/odom", "/viz/markers"} <= client.topics(), 60.0)
         odom, markers = client.subscribe("/odom"), client.subscribe("/viz/markers")
         assert client.pump_until(lambda: client.received.get(odom), 30.0)
         start = len(client.received[odom])
@@ -128,6 +128,7 @@ def test_sil_foxglove_streams_the_run_at_a_viewer_rate_and_changes_nothing(tmp_p
     assert len(messages) <= MAX_RATE_HZ * 3.0 + 5 and len(messages) < 0.5 * published
     assert max(received - logged for received, logged, _ in window) < 1e9
 
+    assert client.received.get(markers), "no /viz/markers reached the client"
     marker_array = client.decoder("/viz/markers")(client.received[markers][-1][2])
     assert {m.ns for m in marker_array.markers} >= {"hull", "wrench"}
     assert {m.header.frame_id for m in marker_array.markers} == {"world_ned"}
