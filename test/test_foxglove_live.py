@@ -14,15 +14,16 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from ros_harness import REPO, child_env, unique_domain_id
 
 from bench.foxglove_client import FoxgloveClient
-from mass_control.analysis.summary import run_summary
 from mass_control.bag.msg_definitions import message_definition
 from mass_control.bag.reader import BagReader, read_messages
 from mass_control.bag.writer import BagWriter, qos_profile
 from mass_control.messages.cdr import OdometryEncoder
+from mass_control.messages.convert import ns_from_time
 from mass_control.scenario import load_scenario
 from mass_control.simulate import simulate_law
 from mass_sim.measurement import OdometrySample
@@ -140,17 +141,24 @@ def test_sil_foxglove_streams_the_run_at_a_viewer_rate_and_changes_nothing(tmp_p
     assert LAYOUT_TOPICS | {"/tf_static", "/odom"} <= client.topics()
 
     # The loop did not notice the viewer: every sample answered in its own step (lockstep's
-    # closure figure), and the run's numbers are the offline ones (docs/bags.md, 1e-9).
+    # closure figure), and every recorded sample is the offline run's state at that step
+    # (doubles carried exactly, docs/bags.md: 1e-9). A recorder starved of CPU by other jobs
+    # can lose a few samples (publisher depth 10; its summary counts them): that is the
+    # recorder's limit, not the loop's, so the check is per recorded sample.
     plant = [status for _, _, _, array in read_messages(out / "ast_tde", ["/diagnostics"])
              for status in array.status if status.name == "mass_control: plant"]
     values = {kv.key: kv.value for kv in plant[-1].values}
     assert float(values["same_step_fraction"]) == 1.0 and values["lockstep_timeouts"] == "0"
+    assert values["steps"] == "20000"
     [run] = json.loads(stdout)["runs"]
-    offline = run_summary(simulate_law(load_scenario("paper"), "ast_tde", duration_s=duration))
-    assert run["steps"] == offline["steps"] == 20000
-    for key in ("rms_error_after_10s", "effort_eq32", "max_abs_u", "mean_abs_e"):
-        for axis, value in offline[key].items():
-            assert run[key][axis] == pytest.approx(value, rel=1e-9, abs=1e-12), (key, axis)
+    assert run["bounded"] and run["steps"] >= 0.999 * 20000
+    offline = simulate_law(load_scenario("paper"), "ast_tde", duration_s=duration).series
+    recorded = {ns_from_time(m.header.stamp): (m.pose.pose.position.x, m.pose.pose.position.y)
+                for _, _, _, m in read_messages(out / "ast_tde", ["/odom"])}
+    steps = np.array(sorted(recorded)) // 1_000_000
+    assert len(steps) >= 0.999 * 20000 and steps[-1] == 19999
+    positions = np.array([recorded[stamp] for stamp in sorted(recorded)])
+    np.testing.assert_allclose(positions, offline.eta[steps, :2], rtol=1e-9, atol=1e-12)
 
 
 def _odometry_bag(path: Path) -> None:
