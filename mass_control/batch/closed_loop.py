@@ -1,0 +1,161 @@
+"""The offline closed loop (:func:`mass_control.offline.closed_loop.run_closed_loop`) for N
+calm-water scenarios of one law with perfect sensors, stepped together.
+
+What the scalar loop does per scenario, this does per column: RK4 at dt with the body wrench
+held between samples (U_c = J(psi) tau at each step), the law behind its limits at the
+schedule's sample steps (the same steps for all N), the initial whole turn of the yaw, the
+metrics accumulated on the fly, and the divergence check of every sample with the scenario's
+own limits and the scalar loop's reason. A diverged scenario is frozen (its state no longer
+advances, its metrics are None); the others go on. Scenarios may differ in vessel, Coriolis
+form, mismatch, disturbance options, reference, initial state, law parameters, command and
+divergence limits; they share dt, duration and schedule.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from mass_control.batch.disturbance import BatchDisturbance
+from mass_control.batch.laws import BatchLaw, unsupported_parameters
+from mass_control.batch.limits import BatchLimitedLaw, earth_from_body
+from mass_control.batch.metrics import BatchMetrics
+from mass_control.batch.model import BatchShipModel, body_velocities
+from mass_control.batch.plant import BatchPlant
+from mass_control.controller.heading import initial_turn
+from mass_control.laws.registry import law_entry
+from mass_control.offline.sampling import SampleSchedule
+from mass_control.scenario import Scenario
+from mass_sim.timing import NANOSECONDS, stamp_to_seconds
+from mass_sim.validation import ConfigurationError
+
+
+@dataclass(frozen=True)
+class BatchRun:
+    """One scenario's result: ``summary`` as :func:`mass_control.analysis.summary.run_summary`
+    gives it (``wall_s``: the batch's wall time / N) and its saturation shares."""
+
+    summary: dict
+    saturation: dict
+
+
+def unsupported_reason(scenario: Scenario, law: str) -> str | None:
+    """Why the batch core cannot run ``law`` in ``scenario`` (None: it can)."""
+    if not scenario.environment.is_calm:
+        return f"sea state {scenario.environment.sea_state}"
+    if not scenario.sensors.is_perfect:
+        return "sensors are not perfect"
+    return unsupported_parameters(law_entry(law).parameters.from_mapping(
+        scenario.law_parameters(law)))
+
+
+def _column_limits(scenarios: Sequence[Scenario]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each scenario's divergence bounds: error (3, N), velocity (3, N), command (N,)."""
+    limits = [sc.limits for sc in scenarios]
+    error = np.asarray([[lim.max_position_error_m, lim.max_position_error_m,
+                         lim.max_yaw_error_rad] for lim in limits]).T
+    speed = np.asarray([[lim.max_speed_m_s, lim.max_speed_m_s, lim.max_yaw_rate_rad_s]
+                        for lim in limits]).T
+    return error, speed, np.asarray([lim.max_command for lim in limits])
+
+
+class _References:
+    """The reference of every scenario at a time, sampled once per distinct trajectory."""
+
+    def __init__(self, scenarios: Sequence[Scenario]) -> None:
+        self.trajectories = list(dict.fromkeys(sc.trajectory for sc in scenarios))
+        position = {trajectory: i for i, trajectory in enumerate(self.trajectories)}
+        index = np.asarray([position[sc.trajectory] for sc in scenarios])
+        self.index = None if len(self.trajectories) == 1 else index
+
+    def sample(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(eta_d, eta_d_dot, eta_d_ddot), each (3, N) or (3, 1) to broadcast."""
+        values = np.asarray([trajectory.sample(t_s) for trajectory in self.trajectories])
+        columns = values.transpose(1, 2, 0)  # (3 quantities, 3 axes, distinct)
+        if self.index is not None:
+            columns = columns[:, :, self.index]
+        return columns[0], columns[1], columns[2]
+
+
+def run_batch(scenarios: Sequence[Scenario], law: str, duration_s: float,
+              schedule: SampleSchedule | None = None) -> list[BatchRun]:
+    """Run ``law`` in every scenario for n = round(duration / dt) steps, the law sampled at
+    ``schedule``'s steps (every one by default); one :class:`BatchRun` per scenario."""
+    dt_s = scenarios[0].plant.dt_s
+    for scenario in scenarios:
+        reason = unsupported_reason(scenario, law)
+        if reason is not None:
+            raise ConfigurationError(f"the batch core cannot run {law} here: {reason}")
+        if scenario.plant.dt_s != dt_s:
+            raise ConfigurationError("the scenarios of a batch must share dt_s")
+    n = len(scenarios)
+    params = [law_entry(law).parameters.from_mapping(sc.law_parameters(law))
+              for sc in scenarios]
+    coriolis = [sc.plant.coriolis for sc in scenarios]
+    nominal = BatchShipModel([sc.plant.vessel for sc in scenarios], coriolis)
+    true_vessels = [sc.plant.vessel.scaled(sc.plant.inertia_factor, sc.plant.damping_factor)
+                    for sc in scenarios]
+    plant = BatchPlant(BatchShipModel(true_vessels, coriolis),
+                       BatchDisturbance([sc.plant.disturbance for sc in scenarios],
+                                        true_vessels))
+    limited = BatchLimitedLaw(BatchLaw(params, nominal), [sc.command_limits for sc in scenarios])
+    references = _References(scenarios)
+    error_limit, speed_limit, command_limit = _column_limits(scenarios)
+    metrics = BatchMetrics(n, limited.max_abs)
+    state = np.asarray([sc.plant.initial_state for sc in scenarios], dtype=float).T.copy()
+    dt_ns = round(dt_s * NANOSECONDS)
+    steps = round(duration_s / dt_s)
+    sample_steps = set((schedule or SampleSchedule()).steps(steps))
+    tau = np.zeros((3, n))
+    alive = np.ones(n, dtype=bool)
+    diverged_at: list[float | None] = [None] * n
+    reasons: list[str | None] = [None] * n
+    turn: np.ndarray | None = None
+    started = time.perf_counter()
+    with np.errstate(all="ignore"):  # a diverging scenario may overflow; it is judged below
+        for step in range(steps):
+            stamp_ns = step * dt_ns
+            t_s = stamp_to_seconds(stamp_ns)
+            if step in sample_steps:
+                reference = references.sample(t_s)
+                eta = state[:3].copy()
+                if turn is None:
+                    psi_d = np.broadcast_to(reference[0][2], (n,))
+                    turn = np.asarray([initial_turn(psi, desired)
+                                       for psi, desired in zip(eta[2], psi_d)])
+                eta[2] = np.where(turn != 0.0, eta[2] + turn, eta[2])
+                eta_dot = state[3:]
+                c, s = np.cos(eta[2]), np.sin(eta[2])
+                tau, u = limited.step(stamp_ns, c, s, eta, eta_dot, reference)
+                d = plant.disturbance.force_earth(t_s, c, s,
+                                                  *body_velocities(c, s, eta_dot[0], eta_dot[1]),
+                                                  eta_dot[2])
+                metrics.add(t_s, alive, c, s, eta, reference[0], u,
+                            None if d is None else np.stack(d))
+                error = eta - reference[0]
+                inside = ((np.abs(error) <= error_limit).all(axis=0)
+                          & (np.abs(eta_dot) <= speed_limit).all(axis=0)
+                          & (np.abs(u) <= command_limit).all(axis=0))
+                newly = alive & ~inside
+                for j in np.flatnonzero(newly):
+                    diverged_at[j] = t_s
+                    reasons[j] = scenarios[j].limits.violation(
+                        tuple(error[:, j]), tuple(eta_dot[:, j]), tuple(u[:, j]))
+                    alive[j] = False
+                if not alive.any():
+                    break
+            else:
+                c, s = np.cos(state[2]), np.sin(state[2])
+                u = earth_from_body(c, s, tau)
+            following = plant.advance(t_s, state, (u[0], u[1], u[2]), dt_s)
+            state = following if alive.all() else np.where(alive, following, state)
+    wall_s = (time.perf_counter() - started) / n
+    return [BatchRun(
+        summary={"law": law, "bounded": diverged_at[j] is None, "diverged_at_s": diverged_at[j],
+                 "divergence_reason": reasons[j], "steps": int(metrics.samples[j]),
+                 "wall_s": wall_s, "measured_on": "truth",
+                 **metrics.summary(j, diverged_at[j] is None)},
+        saturation=metrics.saturation_shares(j)) for j in range(n)]

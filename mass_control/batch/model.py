@@ -1,0 +1,92 @@
+"""The ship model of Eq. 2-3 (:class:`mass_sim.model.ShipModel`) for N vessels at once.
+
+Every method takes cos and sin of the yaw (computed once by the caller) and (N,) columns,
+and repeats the scalar fast paths' operations in their order, so a column equals the scalar
+result bit for bit. Vessels and Coriolis forms may differ per scenario.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from mass_sim.vessel import VesselParameters
+
+Columns = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+def _column(values: Sequence[float]) -> np.ndarray:
+    return np.asarray(values, dtype=float)
+
+
+class BatchShipModel:
+    """N :class:`ShipModel` s: inertia, damping coefficients and Coriolis form per column."""
+
+    def __init__(self, vessels: Sequence[VesselParameters], coriolis: Sequence[str]) -> None:
+        self.m11 = _column([p.m11 for p in vessels])
+        self.m22 = _column([p.m22 for p in vessels])
+        self.m23 = _column([p.m23 for p in vessels])
+        self.m32 = _column([p.m32 for p in vessels])
+        self.m33 = _column([p.m33 for p in vessels])
+        self.neg_m22 = -self.m22
+        self.neg_m23 = -self.m23
+        # (3, N): the a, b, c of each d_ij (mass_sim.vessel).
+        self.d = {name: np.asarray([getattr(p, name) for p in vessels], dtype=float).T.copy()
+                  for name in ("d11", "d22", "d23", "d32", "d33")}
+        determinant = [p.m22 * p.m33 - p.m23 * p.m23 for p in vessels]
+        self.inv_m11 = _column([1.0 / p.m11 for p in vessels])
+        self.inv_22 = _column([p.m33 / det for p, det in zip(vessels, determinant)])
+        self.inv_23 = _column([-p.m23 / det for p, det in zip(vessels, determinant)])
+        self.inv_33 = _column([p.m22 / det for p, det in zip(vessels, determinant)])
+        printed = np.asarray([form == "printed" for form in coriolis])
+        self.printed = printed if printed.any() else None
+
+    def _linear(self, name: str, speed: np.ndarray, ar: np.ndarray) -> np.ndarray:
+        a, b, c = self.d[name]
+        return a + b * speed + c * ar
+
+    def nominal_forces(self, c: np.ndarray, s: np.ndarray, xd: np.ndarray, yd: np.ndarray,
+                       r: np.ndarray, u: np.ndarray, v: np.ndarray) -> Columns:
+        """N = C eta_dot + D eta_dot [N, N, N m], earth frame, in calm water; ``u``, ``v``
+        are the body velocities c xd + s yd, -s xd + c yd [m/s]."""
+        au, av, ar = np.abs(u), np.abs(v), np.abs(r)
+        d11_a, d11_b, d11_c = self.d["d11"]
+        d11 = d11_a + d11_b * au + d11_c * u * u
+        d22 = self._linear("d22", av, ar)
+        d23 = self._linear("d23", av, ar)
+        d32 = self._linear("d32", av, ar)
+        d33 = self._linear("d33", av, ar)
+        bx = self.m11 * r * v + d11 * u
+        by = self.neg_m22 * r * u + d22 * v + d23 * r
+        bn = self.neg_m23 * r * u + d32 * v + d33 * r
+        fx = c * bx - s * by
+        fy = s * bx + c * by
+        if self.printed is not None:
+            fx = np.where(self.printed,
+                          fx - 2.0 * r * (self.m11 * c * c + self.m22 * s * s) * yd, fx)
+        return fx, fy, bn
+
+    def inertia_times(self, c: np.ndarray, s: np.ndarray, a: Columns) -> Columns:
+        """M(eta) @ a = J M_sym J^T a for earth-frame columns ``a``."""
+        ab_x = c * a[0] + s * a[1]
+        ab_y = -s * a[0] + c * a[1]
+        fb_x = self.m11 * ab_x
+        fb_y = self.m22 * ab_y + self.m23 * a[2]
+        fb_n = self.m23 * ab_y + self.m33 * a[2]
+        return c * fb_x - s * fb_y, s * fb_x + c * fb_y, fb_n
+
+    def inverse_inertia_times(self, c: np.ndarray, s: np.ndarray, g: Columns) -> Columns:
+        """M(eta)^-1 @ g = J M_sym^-1 J^T g: the acceleration of a net force ``g``."""
+        bx = c * g[0] + s * g[1]
+        by = -s * g[0] + c * g[1]
+        ab_x = self.inv_m11 * bx
+        ab_y = self.inv_22 * by + self.inv_23 * g[2]
+        ab_n = self.inv_23 * by + self.inv_33 * g[2]
+        return c * ab_x - s * ab_y, s * ab_x + c * ab_y, ab_n
+
+
+def body_velocities(c: np.ndarray, s: np.ndarray, xd: np.ndarray,
+                    yd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(u, v) = the planar part of J(psi)^T eta_dot [m/s]."""
+    return c * xd + s * yd, -s * xd + c * yd
