@@ -1,5 +1,5 @@
 """The offline closed loop (:func:`mass_control.offline.closed_loop.run_closed_loop`) for N
-calm-water scenarios of one law with perfect sensors, stepped together.
+calm-water scenarios with perfect sensors, stepped together, each with its own law.
 
 What the scalar loop does per scenario, this does per column: RK4 at dt with the body wrench
 held between samples (U_c = J(psi) tau at each step), the law behind its limits at the
@@ -7,8 +7,8 @@ schedule's sample steps (the same steps for all N), the initial whole turn of th
 metrics accumulated on the fly, and the divergence check of every sample with the scenario's
 own limits and the scalar loop's reason. A diverged scenario is frozen (its state no longer
 advances, its metrics are None); the others go on. Scenarios may differ in vessel, Coriolis
-form, mismatch, disturbance options, reference, initial state, law parameters, command and
-divergence limits; they share dt, duration and schedule.
+form, mismatch, disturbance options, reference, initial state, law and its parameters,
+command and divergence limits; they share dt, duration and schedule.
 """
 
 from __future__ import annotations
@@ -19,13 +19,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mass_control.batch.controller import BatchController
 from mass_control.batch.disturbance import BatchDisturbance
-from mass_control.batch.laws import BatchLaw, unsupported_parameters
-from mass_control.batch.limits import BatchLimitedLaw, earth_from_body
+from mass_control.batch.laws import unsupported_parameters
+from mass_control.batch.limits import earth_from_body
 from mass_control.batch.metrics import BatchMetrics
 from mass_control.batch.model import BatchShipModel, body_velocities
 from mass_control.batch.plant import BatchPlant
 from mass_control.controller.heading import initial_turn
+from mass_control.laws.parameters import LawParameters
 from mass_control.laws.registry import law_entry
 from mass_control.offline.sampling import SampleSchedule
 from mass_control.scenario import Scenario
@@ -42,14 +44,28 @@ class BatchRun:
     saturation: dict
 
 
-def unsupported_reason(scenario: Scenario, law: str) -> str | None:
-    """Why the batch core cannot run ``law`` in ``scenario`` (None: it can)."""
+def law_parameters(scenarios: Sequence[Scenario], law: str) -> list[LawParameters]:
+    """The validated parameters of ``law`` in each scenario, read once per distinct set of
+    the scenario's overrides (reading the law's file is most of a batch's set-up)."""
+    parsed: dict[str, LawParameters] = {}
+    result = []
+    for scenario in scenarios:
+        key = repr(scenario.law_overrides.get(law, {}))
+        if key not in parsed:
+            parsed[key] = law_entry(law).parameters.from_mapping(scenario.law_parameters(law))
+        result.append(parsed[key])
+    return result
+
+
+def unsupported_reason(scenario: Scenario, law: str,
+                       params: LawParameters | None = None) -> str | None:
+    """Why the batch core cannot run ``law`` in ``scenario`` (None: it can); ``params``:
+    the law's parameters there, if already read."""
     if not scenario.environment.is_calm:
         return f"sea state {scenario.environment.sea_state}"
     if not scenario.sensors.is_perfect:
         return "sensors are not perfect"
-    return unsupported_parameters(law_entry(law).parameters.from_mapping(
-        scenario.law_parameters(law)))
+    return unsupported_parameters(params or law_parameters([scenario], law)[0])
 
 
 def _column_limits(scenarios: Sequence[Scenario]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -80,31 +96,42 @@ class _References:
         return columns[0], columns[1], columns[2]
 
 
-def run_batch(scenarios: Sequence[Scenario], law: str, duration_s: float,
+def _parameters(scenarios: Sequence[Scenario], laws: Sequence[str]) -> list[LawParameters]:
+    """Each scenario's law parameters, refused with the reason if the batch cannot run it."""
+    params: list[LawParameters | None] = [None] * len(scenarios)
+    for law in set(laws):
+        members = [j for j, name in enumerate(laws) if name == law]
+        for j, parameters in zip(members, law_parameters([scenarios[j] for j in members], law),
+                                 strict=True):
+            reason = unsupported_reason(scenarios[j], law, parameters)
+            if reason is not None:
+                raise ConfigurationError(f"the batch core cannot run {law} here: {reason}")
+            params[j] = parameters
+    return [p for p in params if p is not None]
+
+
+def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration_s: float,
               schedule: SampleSchedule | None = None) -> list[BatchRun]:
-    """Run ``law`` in every scenario for n = round(duration / dt) steps, the law sampled at
-    ``schedule``'s steps (every one by default); one :class:`BatchRun` per scenario."""
-    dt_s = scenarios[0].plant.dt_s
-    for scenario in scenarios:
-        reason = unsupported_reason(scenario, law)
-        if reason is not None:
-            raise ConfigurationError(f"the batch core cannot run {law} here: {reason}")
-        if scenario.plant.dt_s != dt_s:
-            raise ConfigurationError("the scenarios of a batch must share dt_s")
+    """Run ``laws`` (one per scenario, or one name for all) for n = round(duration / dt)
+    steps, each law sampled at ``schedule``'s steps (every one by default); one
+    :class:`BatchRun` per scenario."""
     n = len(scenarios)
-    params = [law_entry(law).parameters.from_mapping(sc.law_parameters(law))
-              for sc in scenarios]
+    laws = [laws] * n if isinstance(laws, str) else list(laws)
+    dt_s = scenarios[0].plant.dt_s
+    if any(scenario.plant.dt_s != dt_s for scenario in scenarios) or len(laws) != n:
+        raise ConfigurationError("the scenarios of a batch must share dt_s, one law each")
+    params = _parameters(scenarios, laws)
     coriolis = [sc.plant.coriolis for sc in scenarios]
-    nominal = BatchShipModel([sc.plant.vessel for sc in scenarios], coriolis)
     true_vessels = [sc.plant.vessel.scaled(sc.plant.inertia_factor, sc.plant.damping_factor)
                     for sc in scenarios]
     plant = BatchPlant(BatchShipModel(true_vessels, coriolis),
                        BatchDisturbance([sc.plant.disturbance for sc in scenarios],
                                         true_vessels))
-    limited = BatchLimitedLaw(BatchLaw(params, nominal), [sc.command_limits for sc in scenarios])
+    controller = BatchController(params, [sc.plant.vessel for sc in scenarios], coriolis,
+                                 [sc.command_limits for sc in scenarios])
     references = _References(scenarios)
     error_limit, speed_limit, command_limit = _column_limits(scenarios)
-    metrics = BatchMetrics(n, limited.max_abs)
+    metrics = BatchMetrics(n, np.asarray([sc.command_limits.max_abs for sc in scenarios]).T)
     state = np.asarray([sc.plant.initial_state for sc in scenarios], dtype=float).T.copy()
     dt_ns = round(dt_s * NANOSECONDS)
     steps = round(duration_s / dt_s)
@@ -124,12 +151,12 @@ def run_batch(scenarios: Sequence[Scenario], law: str, duration_s: float,
                 eta = state[:3].copy()
                 if turn is None:
                     psi_d = np.broadcast_to(reference[0][2], (n,))
-                    turn = np.asarray([initial_turn(psi, desired)
-                                       for psi, desired in zip(eta[2], psi_d)])
+                    turn = np.asarray([initial_turn(psi, desired) for psi, desired
+                                       in zip(eta[2].tolist(), psi_d.tolist())])
                 eta[2] = np.where(turn != 0.0, eta[2] + turn, eta[2])
                 eta_dot = state[3:]
                 c, s = np.cos(eta[2]), np.sin(eta[2])
-                tau, u = limited.step(stamp_ns, c, s, eta, eta_dot, reference)
+                tau, u = controller.step(stamp_ns, c, s, eta, eta_dot, reference)
                 d = plant.disturbance.force_earth(t_s, c, s,
                                                   *body_velocities(c, s, eta_dot[0], eta_dot[1]),
                                                   eta_dot[2])
@@ -143,7 +170,8 @@ def run_batch(scenarios: Sequence[Scenario], law: str, duration_s: float,
                 for j in np.flatnonzero(newly):
                     diverged_at[j] = t_s
                     reasons[j] = scenarios[j].limits.violation(
-                        tuple(error[:, j]), tuple(eta_dot[:, j]), tuple(u[:, j]))
+                        tuple(error[:, j].tolist()), tuple(eta_dot[:, j].tolist()),
+                        tuple(u[:, j].tolist()))
                     alive[j] = False
                 if not alive.any():
                     break
@@ -154,7 +182,7 @@ def run_batch(scenarios: Sequence[Scenario], law: str, duration_s: float,
             state = following if alive.all() else np.where(alive, following, state)
     wall_s = (time.perf_counter() - started) / n
     return [BatchRun(
-        summary={"law": law, "bounded": diverged_at[j] is None, "diverged_at_s": diverged_at[j],
+        summary={"law": laws[j], "bounded": diverged_at[j] is None, "diverged_at_s": diverged_at[j],
                  "divergence_reason": reasons[j], "steps": int(metrics.samples[j]),
                  "wall_s": wall_s, "measured_on": "truth",
                  **metrics.summary(j, diverged_at[j] is None)},

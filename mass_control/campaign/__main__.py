@@ -1,13 +1,17 @@
 """``python -m mass_control.campaign``: run a campaign spec on Dask, or re-make its report.
 
     python -m mass_control.campaign run SPEC.yaml --out DIR [--scheduler tcp://HOST:8786]
-        [--workers N] [--no-progress]
+        [--workers N] [--no-progress] [--engine batch|scalar]
     python -m mass_control.campaign report DIR
+    python -m mass_control.campaign bench [--sizes 1,64,1024,4096] [--law ast_tde]
 
 ``run`` starts a local Dask cluster (one single-threaded worker process per core) unless
 ``--scheduler`` names a running one, skips the chunks already in DIR, and writes
-``DIR/results.parquet``, ``DIR/summary.json`` and ``DIR/report/``. Exit codes: 0 done,
-1 a failure while running, 2 bad input, 130 interrupted (Ctrl-C; run again to resume).
+``DIR/results.parquet``, ``DIR/summary.json`` and ``DIR/report/``; ``--engine`` chooses what
+runs a chunk (``batch``, the default: the batch core where it applies, docs/campaigns.md).
+``bench`` prints the batch core's scenario-steps per second against the scalar loop's.
+Exit codes: 0 done, 1 a failure while running, 2 bad input, 130 interrupted (Ctrl-C; run
+again to resume).
 """
 
 from __future__ import annotations
@@ -25,7 +29,8 @@ from types import FrameType
 
 from distributed import Client, LocalCluster
 
-from mass_control.campaign.engine import ScalarEngine
+from mass_control.campaign.bench import bench
+from mass_control.campaign.engine import BatchEngine, ScalarEngine
 from mass_control.campaign.report import write_report
 from mass_control.campaign.results import RESULTS, read_results
 from mass_control.campaign.runner import (
@@ -35,10 +40,12 @@ from mass_control.campaign.runner import (
     run_campaign,
 )
 from mass_control.campaign.spec import load_spec, spec_from_mapping
+from mass_control.laws import LAW_NAMES
 from mass_sim.config_files import load_yaml_mapping
-from mass_sim.validation import ConfigurationError
+from mass_sim.validation import ConfigurationError, finite_float
 
 CONNECT_TIMEOUT_S = 30.0
+ENGINES = {"batch": BatchEngine, "scalar": ScalarEngine}
 
 
 def _leave(signum: int, frame: FrameType | None) -> None:
@@ -84,11 +91,12 @@ def _client(scheduler: str | None, workers: int | None) -> Iterator[Client]:
 
 def _run(args: argparse.Namespace) -> int:
     spec = load_spec(args.spec)
-    check_spec(spec, ScalarEngine())
+    engine = ENGINES[args.engine]()
+    check_spec(spec, engine)
     if args.workers is not None and args.workers < 1:
         raise ConfigurationError(f"--workers must be >= 1, got {args.workers}")
     progress = run_campaign(spec, args.out, lambda: _client(args.scheduler, args.workers),
-                            progress=not args.no_progress)
+                            engine, progress=not args.no_progress)
     rows = read_results(args.out).to_pylist()
     paths = write_report(spec, rows, args.out, args.command_line)
     print(f"{progress.computed} chunks computed, {progress.skipped} skipped; "
@@ -107,6 +115,28 @@ def _report(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sizes(text: str) -> list[int]:
+    """``--sizes``: comma-separated integers >= 1."""
+    try:
+        sizes = [int(item) for item in text.split(",")]
+    except ValueError:
+        sizes = []
+    if not sizes or min(sizes) < 1:
+        raise ConfigurationError(f"--sizes must be integers >= 1 separated by commas, "
+                                 f"got {text!r}")
+    return sizes
+
+
+def _bench(args: argparse.Namespace) -> int:
+    duration_s = finite_float(args.duration, "--duration", strictly_positive=True)
+    rate_hz = None if args.odometry_rate is None else finite_float(
+        args.odometry_rate, "--odometry-rate", strictly_positive=True)
+    for line in bench(args.preset, args.law, _sizes(args.sizes), duration_s, rate_hz,
+                      args.end_to_end):
+        print(line, flush=True)
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m mass_control.campaign",
                                      description=__doc__.splitlines()[0])
@@ -120,10 +150,26 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--workers", type=int, default=None,
                      help="local worker processes (default: one per core)")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
+    run.add_argument("--engine", choices=sorted(ENGINES), default="batch",
+                     help="what runs a chunk: batch (default; the batch core for calm "
+                          "water and perfect sensors, the scalar loop for the rest) or scalar")
     run.set_defaults(handler=_run)
     report = commands.add_parser("report", help="re-make summary.json and the report of DIR")
     report.add_argument("directory", type=Path)
     report.set_defaults(handler=_report)
+    timing = commands.add_parser("bench", help="scenario-steps/s of the batch core and the "
+                                               "scalar loop")
+    timing.add_argument("--sizes", default="1,64,1024,4096",
+                        help="batch sizes N, comma-separated (default 1,64,1024,4096)")
+    timing.add_argument("--law", default="ast_tde", choices=LAW_NAMES)
+    timing.add_argument("--preset", default="paper", help="calm scenario preset or path")
+    timing.add_argument("--duration", type=float, default=2.0,
+                        help="simulated seconds per run (default 2)")
+    timing.add_argument("--odometry-rate", type=float, default=None,
+                        help="law sample rate [Hz] (default: every step)")
+    timing.add_argument("--end-to-end", action="store_true",
+                        help="also time BatchEngine.run_chunk on campaign cases")
+    timing.set_defaults(handler=_bench)
     return parser
 
 

@@ -1,9 +1,11 @@
-"""What runs a chunk of cases: the :class:`Engine` interface and the scalar offline loop.
+"""What runs a chunk of cases: the :class:`Engine` interface, the scalar loop, the batch core.
 
 An engine is any picklable object with ``run_chunk(cases) -> rows``: one row (a flat dict,
 :func:`case_row`) per case, in the cases' order, and equal for equal cases whatever process
 runs it. :class:`ScalarEngine` runs each case with :func:`mass_control.simulate.simulate_law`;
-a batch engine that steps many cases at once plugs in beside it with the same rows.
+:class:`BatchEngine` (the default) steps the calm-water, perfect-sensor cases of a chunk
+together with :func:`mass_control.batch.closed_loop.run_batch` and gives the others to the
+scalar loop; both give the same rows (``test/test_batch.py``).
 """
 
 from __future__ import annotations
@@ -18,8 +20,8 @@ import mass_control
 import mass_sim
 from mass_control.analysis.metrics import saturation_shares
 from mass_control.analysis.summary import run_summary
+from mass_control.batch.closed_loop import run_batch, unsupported_reason
 from mass_control.campaign.design import Case
-from mass_control.offline.closed_loop import ClosedLoopRun
 from mass_control.offline.sampling import SampleSchedule
 from mass_control.scenario import Scenario, load_scenario
 from mass_control.simulate import simulate_law
@@ -109,13 +111,13 @@ def sample_schedule(rate_hz: float | None, dt_s: float) -> SampleSchedule:
     return SampleSchedule(steps)
 
 
-def case_row(case: Case, scenario: Scenario, schedule: SampleSchedule,
-             run: ClosedLoopRun) -> dict[str, Any]:
-    """The result row: the case's axes (named ones as the scenario has them), the outcome,
-    every metric of docs/metrics.md flattened as ``<metric>_<axis>``, the saturation shares
-    (``saturation_share`` on any body axis, ``saturation_share_<surge|sway|yaw>``), wall
-    time [s] and the code version."""
-    summary = run_summary(run)
+def case_row(case: Case, scenario: Scenario, schedule: SampleSchedule, summary: dict[str, Any],
+             shares: dict[str, float]) -> dict[str, Any]:
+    """The result row from a run's ``summary`` (:func:`run_summary`) and saturation
+    ``shares`` (:func:`saturation_shares`): the case's axes (named ones as the scenario has
+    them), the outcome, every metric of docs/metrics.md flattened as ``<metric>_<axis>``, the
+    saturation shares (``saturation_share`` on any body axis,
+    ``saturation_share_<surge|sway|yaw>``), wall time [s] and the code version."""
     row: dict[str, Any] = {
         "case_index": case.index, "law": case.law, "seed": case.seed,
         "sea_state": scenario.environment.sea_state,
@@ -129,9 +131,9 @@ def case_row(case: Case, scenario: Scenario, schedule: SampleSchedule,
             row.update({f"{key}_{axis}": item for axis, item in value.items()})
         elif key != "law":
             row[key] = value
-    shares = saturation_shares(run.series, scenario.command_limits.max_abs)
-    row["saturation_share"] = shares.pop("any")
-    row.update({f"saturation_share_{axis}": share for axis, share in shares.items()})
+    row["saturation_share"] = shares["any"]
+    row.update({f"saturation_share_{axis}": share for axis, share in shares.items()
+                if axis != "any"})
     row["code_version"] = code_version()
     return row
 
@@ -152,5 +154,38 @@ class ScalarEngine:
             schedule = sample_schedule(case.odometry_rate_hz, scenario.plant.dt_s)
             run = simulate_law(scenario, case.law, duration_s=case.duration_s,
                                schedule=schedule)
-            rows.append(case_row(case, scenario, schedule, run))
+            rows.append(case_row(case, scenario, schedule, run_summary(run), saturation_shares(
+                run.series, scenario.command_limits.max_abs)))
         return rows
+
+
+class BatchEngine(ScalarEngine):
+    """The cases of a chunk that the batch core covers (calm water, perfect sensors, no TDE
+    filters: :func:`unsupported_reason`) stepped together, one batch per step, duration and
+    odometry rate (laws mixed); the others one by one by the scalar loop. Rows in the cases' order;
+    a batched row's ``wall_s`` is its batch's wall time divided by the batch's size."""
+
+    def run_chunk(self, cases: Sequence[Case]) -> list[dict[str, Any]]:
+        """One row per case, in order."""
+        rows: dict[int, dict[str, Any]] = {}
+        batches: dict[tuple, list[tuple[int, Scenario]]] = {}
+        scalar = []
+        for position, case in enumerate(cases):
+            scenario = case_scenario(case)
+            if unsupported_reason(scenario, case.law) is not None:
+                scalar.append(position)
+                continue
+            schedule = sample_schedule(case.odometry_rate_hz, scenario.plant.dt_s)
+            key = (scenario.plant.dt_s, case.duration_s, schedule)
+            batches.setdefault(key, []).append((position, scenario))
+        for (_, duration_s, schedule), members in batches.items():
+            runs = run_batch([scenario for _, scenario in members],
+                             [cases[position].law for position, _ in members], duration_s,
+                             schedule)
+            for (position, scenario), run in zip(members, runs, strict=True):
+                rows[position] = case_row(cases[position], scenario, schedule, run.summary,
+                                          run.saturation)
+        for position, row in zip(scalar, super().run_chunk([cases[i] for i in scalar]),
+                                 strict=True):
+            rows[position] = row
+        return [rows[position] for position in range(len(cases))]

@@ -19,7 +19,7 @@ from typing import Any
 from distributed import Client, as_completed
 
 from mass_control.campaign.design import Case, campaign_cases, chunks, probe_cases
-from mass_control.campaign.engine import Engine, ScalarEngine, code_version
+from mass_control.campaign.engine import BatchEngine, Engine, ScalarEngine, code_version
 from mass_control.campaign.results import (
     RESULTS,
     campaign_version,
@@ -62,7 +62,7 @@ def run_campaign(spec: CampaignSpec, out: Path,
     """Compute the missing chunks on the cluster of the client that ``connect()`` opens (not
     opened when nothing is missing), then write ``results.parquet`` (rows in case order)
     and ``campaign.json`` (the spec and code version)."""
-    engine = engine or ScalarEngine()
+    engine = engine or BatchEngine()
     version = campaign_version(code_version(), spec.scenario)
     cases = campaign_cases(spec)
     parts = chunks(cases, spec.chunk_size)

@@ -1,0 +1,228 @@
+"""The batch core against the scalar code it transcribes: every equation on random states
+(model, Eq. 29, RK4, each law behind its limits) to 1e-12, and whole runs of a seeded random
+mix of cases (laws, mismatch, law parameters, limits, odometry rates, a diverging preset),
+batched by BatchEngine, equal to the scalar loop's rows to 1e-9 relative on every metric.
+
+The expected values are the scalar classes' own results (mass_sim.model, mass_sim.plant,
+mass_control.laws, mass_control.controller.limits, run_closed_loop): the batch code shares
+none of their arithmetic, only their parameters."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from campaign_harness import run_campaign
+
+from mass_control.batch.closed_loop import run_batch, unsupported_reason
+from mass_control.batch.disturbance import BatchDisturbance
+from mass_control.batch.laws import BatchLaw
+from mass_control.batch.limits import BatchLimitedLaw
+from mass_control.batch.model import BatchShipModel, body_velocities
+from mass_control.batch.plant import BatchPlant
+from mass_control.campaign.design import Case
+from mass_control.campaign.engine import BatchEngine, ScalarEngine
+from mass_control.controller.limits import CommandLimits, LimitedLaw
+from mass_control.laws import LAW_NAMES, make_law
+from mass_control.laws.registry import law_entry
+from mass_control.scenario import law_parameters, load_scenario
+from mass_sim.disturbance import disturbance_from_mapping
+from mass_sim.measurement import command_from_body_wrench
+from mass_sim.model import CORIOLIS_FORMS, ShipModel
+from mass_sim.plant import Plant
+from mass_sim.validation import ConfigurationError
+
+N = 24
+BASE = load_scenario("paper").plant.vessel
+
+
+def assert_close(actual, expected, tolerance=1e-12):
+    """Elementwise |a - b| <= tolerance (|b| + the array's scale 1e-300 floor)."""
+    actual, expected = np.asarray(actual, dtype=float), np.asarray(expected, dtype=float)
+    scale = np.abs(expected) + 1e-12 * np.abs(expected).max()
+    assert actual.shape == expected.shape
+    assert (np.abs(actual - expected) <= tolerance * scale).all(), \
+        np.abs(actual - expected).max()
+
+
+def col(array, j):
+    """Column ``j`` of a (k, N) array as a tuple of Python floats, as the scalar code has."""
+    return tuple(np.asarray(array)[:, j].tolist())
+
+
+def random_plants(rng):
+    """N true vessels, Coriolis forms and disturbance sections, every option drawn."""
+    vessels = [BASE.scaled(*rng.uniform(0.6, 1.4, 2)) for _ in range(N)]
+    forms = [str(form) for form in rng.choice(CORIOLIS_FORMS, N)]
+    sections = [{"model": "none"} if rng.random() < 0.2 else
+                {"model": "paper_eq29", "inertia_scaling": bool(rng.random() < 0.5),
+                 "frame": str(rng.choice(["transpose", "body"]))} for _ in range(N)]
+    return vessels, forms, sections
+
+
+def random_state(rng):
+    """(6, N): positions, yaws over several turns, velocities."""
+    return np.vstack((rng.normal(0.0, 20.0, (2, N)), rng.uniform(-15.0, 15.0, (1, N)),
+                      rng.normal(0.0, 2.0, (2, N)), rng.normal(0.0, 0.5, (1, N))))
+
+
+def test_model_forces_inertia_and_plant_acceleration_equal_the_scalar_model():
+    rng = np.random.default_rng(1)
+    vessels, forms, sections = random_plants(rng)
+    state, a = random_state(rng), rng.normal(0.0, 3.0, (3, N))
+    u_earth = rng.normal(0.0, 100.0, (3, N))
+    model = BatchShipModel(vessels, forms)
+    plant = BatchPlant(model, BatchDisturbance(sections, vessels))
+    c, s = np.cos(state[2]), np.sin(state[2])
+    u, v = body_velocities(c, s, state[3], state[4])
+    forces = model.nominal_forces(c, s, state[3], state[4], state[5], u, v)
+    inertia = model.inertia_times(c, s, tuple(a))
+    t_s = 3.7
+    acceleration = plant.acceleration(t_s, state, tuple(u_earth))
+    following = plant.advance(t_s, state, tuple(u_earth), 0.001)
+    for j in range(N):
+        ship = ShipModel(vessels[j], forms[j])
+        scalar = Plant(ship, disturbance_from_mapping(sections[j], vessels[j]))
+        column = col(state, j)
+        assert_close([f[j] for f in forces], ship.nominal_forces(column[2], column[3:]))
+        assert_close([f[j] for f in inertia], ship.inertia_times(column[2], col(a, j)))
+        assert_close([f[j] for f in acceleration],
+                     scalar.acceleration(t_s, column, col(u_earth, j)))
+        assert_close(following[:, j], scalar.advance(t_s, column, col(u_earth, j), 0.001))
+
+
+def test_eq29_in_every_option_equals_the_scalar_disturbance():
+    rng = np.random.default_rng(2)
+    vessels, _, sections = random_plants(rng)
+    assert {str(sorted(section.items())) for section in sections} >= {
+        str(sorted({"model": "paper_eq29", "inertia_scaling": scaling, "frame": frame}.items()))
+        for scaling in (False, True) for frame in ("transpose", "body")}
+    state = random_state(rng)
+    c, s = np.cos(state[2]), np.sin(state[2])
+    u, v = body_velocities(c, s, state[3], state[4])
+    for t_s in (0.0, 1.234, 77.5):
+        force = BatchDisturbance(sections, vessels).force_earth(t_s, c, s, u, v, state[5])
+        for j in range(N):
+            expected = disturbance_from_mapping(sections[j], vessels[j]).force_earth(
+                t_s, float(state[2, j]), col(state[3:], j))
+            assert_close([f[j] for f in force], expected)
+
+
+def random_parameters(rng, law):
+    """The law's config with every gain scaled at random and every option drawn."""
+    parameters = law_parameters(law)
+    for name, value in list(parameters.items()):
+        if isinstance(value, list) and name not in ("k1_initial",):
+            parameters[name] = [float(x * rng.uniform(0.5, 2.0)) for x in value]
+    parameters["L"] = float(rng.choice([0.001, 0.002]))
+    if law != "cst":
+        parameters["mbar_scaling"] = str(rng.choice(["interval", "constant"]))
+    if law == "ast_tde":
+        parameters["adaptation"] = str(rng.choice(["shtessel", "paper"]))
+        parameters["k1_initial"] = [float(x) for x in rng.uniform(0.0, 0.05, 3)]
+    return parameters
+
+
+@pytest.mark.parametrize("law", LAW_NAMES)
+def test_each_law_behind_its_limits_equals_the_scalar_law_sample_by_sample(law):
+    rng = np.random.default_rng(3 + LAW_NAMES.index(law))
+    forms = [str(form) for form in rng.choice(CORIOLIS_FORMS, N)]
+    parameters = [random_parameters(rng, law) for _ in range(N)]
+    # Tight limits on some columns, rate limits on others: both act on some samples.
+    limits = [CommandLimits(tuple(rng.uniform(5.0, 400.0, 3)),
+                            tuple(rng.uniform(0.0, 2e4, 3) * (rng.random(3) < 0.5)))
+              for _ in range(N)]
+    batch = BatchLimitedLaw(BatchLaw([law_entry(law).parameters.from_mapping(p)
+                                      for p in parameters], BatchShipModel([BASE] * N, forms)),
+                            limits)
+    scalar = [LimitedLaw(make_law(law, p, ShipModel(BASE, form)), lim)
+              for p, form, lim in zip(parameters, forms, limits)]
+    stamp_ns = 0
+    changed = 0
+    for _ in range(8):
+        state = random_state(rng) * 0.2
+        eta, eta_dot = state[:3], state[3:]
+        reference = tuple(rng.normal(0.0, 1.0, (3, N)) for _ in range(3))
+        tau, u_earth = batch.step(stamp_ns, np.cos(eta[2]), np.sin(eta[2]), eta, eta_dot,
+                                  reference)
+        for j, limited in enumerate(scalar):
+            expected = limited.step(stamp_ns, col(eta, j), col(eta_dot, j),
+                                    tuple(col(r, j) for r in reference))
+            assert_close(tau[:, j], expected)
+            assert_close(u_earth[:, j], command_from_body_wrench(float(eta[2, j]), expected))
+            law_j = limited.law
+            assert_close(batch.law.s[:, j], law_j.sliding_surface)
+            assert_close(batch.law.gains.k1[:, j], law_j.gains[0])
+            assert_close(batch.law.gains.k2[:, j], law_j.gains[1])
+            if law != "cst":
+                assert_close(batch.law.estimate[:, j], law_j.tde_estimate)
+            changed += limited.limiter.saturated_samples
+        stamp_ns += int(rng.choice([1, 2, 5])) * 1_000_000
+    assert changed > 0  # the limits acted
+
+
+def mixed_cases():
+    """A seeded random mix: three laws, mismatch, gains, command limits, odometry rates, the
+    diverging literal preset, and cases the batch core leaves to the scalar loop."""
+    rng = np.random.default_rng(2026)
+    cases = []
+    for index in range(14):
+        law = LAW_NAMES[index % 3]
+        settings = []
+        if rng.random() < 0.5:
+            settings.append(("law.lambda", [float(x) for x in rng.uniform(0.2, 2.5, 3)]))
+        if rng.random() < 0.3:
+            settings.append(("scenario.control.command_limits.max_abs",
+                             [float(rng.uniform(20.0, 150.0)), 200.0, 30.0]))
+        if index == 7:  # a run that leaves its bounds mid-way while the others go on
+            settings.append(("scenario.run.divergence.max_speed_m_s", 1.2))
+        cases.append(Case(index, "paper_literal" if index == 4 else "paper", 12.0, law,
+                          int(rng.integers(0, 5)),
+                          inertia_scale=float(rng.uniform(0.7, 1.3)),
+                          damping_scale=float(rng.uniform(0.7, 1.3)),
+                          odometry_rate_hz=[None, 100.0][index % 2],
+                          settings=tuple(settings)))
+    cases.append(Case(14, "paper", 12.0, "st_tde", 1, sea_state=3))
+    cases.append(Case(15, "paper", 12.0, "ast_tde", 2,
+                      settings=(("scenario.sensors.preset", "gnss"),)))
+    return cases
+
+
+def test_batch_engine_rows_equal_the_scalar_engine_rows_on_a_random_mix():
+    cases = mixed_cases()
+    batched, scalar = BatchEngine().run_chunk(cases), ScalarEngine().run_chunk(cases)
+    assert [row["case_index"] for row in batched] == list(range(len(cases)))
+    assert not batched[7]["bounded"] and 0.0 < batched[7]["diverged_at_s"] < 12.0
+    assert sum(row["saturation_share"] > 0 for row in scalar) >= 2
+    for row, expected in zip(batched, scalar, strict=True):
+        assert row.keys() == expected.keys()
+        for key, value in expected.items():
+            if key == "wall_s":
+                continue
+            if isinstance(value, float) and not isinstance(row[key], str):
+                assert row[key] is not None and math.isclose(row[key], value, rel_tol=1e-9,
+                                                               abs_tol=1e-300), key
+            else:
+                assert row[key] == value, key
+
+
+def test_a_case_outside_the_batch_core_is_named_and_refused():
+    scenario = load_scenario("paper", settings={
+        "control.law_overrides.st_tde.tde_filter_hz": 5.0})
+    assert unsupported_reason(scenario, "st_tde") == "st_tde.tde_filter_hz > 0"
+    assert unsupported_reason(load_scenario("paper", {"sea_state": 2}), "cst") == "sea state 2"
+    with pytest.raises(ConfigurationError, match=r"cannot run st_tde here: st_tde\.tde_filter"):
+        run_batch([scenario], "st_tde", 1.0)
+
+
+def test_bench_prints_rates_and_refuses_bad_sizes():
+    done = run_campaign("bench", "--sizes", "1,3", "--duration", "0.05", "--end-to-end")
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[-2].startswith("1 | ") and lines[-1].startswith("3 | ")
+    assert "scalar loop (simulate_law)" in done.stdout
+    bad = run_campaign("bench", "--sizes", "0")
+    assert bad.returncode == 2
+    assert bad.stderr.strip().splitlines() == [
+        "campaign: error: --sizes must be integers >= 1 separated by commas, got '0'"]
