@@ -141,6 +141,7 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
     diverged_at: list[float | None] = [None] * n
     reasons: list[str | None] = [None] * n
     turn: np.ndarray | None = None
+    turn_free = False
     started = time.perf_counter()
     with np.errstate(all="ignore"):  # a diverging scenario may overflow; it is judged below
         for step in range(steps):
@@ -153,6 +154,7 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
                     psi_d = np.broadcast_to(reference[0][2], (n,))
                     turn = np.asarray([initial_turn(psi, desired) for psi, desired
                                        in zip(eta[2].tolist(), psi_d.tolist())])
+                    turn_free = not turn.any()  # the law's yaw is the plant's
                 eta[2] = np.where(turn != 0.0, eta[2] + turn, eta[2])
                 eta_dot = state[3:]
                 c, s = np.cos(eta[2]), np.sin(eta[2])
@@ -175,10 +177,12 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
                     alive[j] = False
                 if not alive.any():
                     break
+                trig = (c, s) if turn_free else None
             else:
                 c, s = np.cos(state[2]), np.sin(state[2])
                 u = earth_from_body(c, s, tau)
-            following = plant.advance(t_s, state, (u[0], u[1], u[2]), dt_s)
+                trig = (c, s)
+            following = plant.advance(t_s, state, (u[0], u[1], u[2]), dt_s, trig)
             state = following if alive.all() else np.where(alive, following, state)
     wall_s = (time.perf_counter() - started) / n
     return [BatchRun(

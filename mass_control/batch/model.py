@@ -31,9 +31,12 @@ class BatchShipModel:
         self.m33 = _column([p.m33 for p in vessels])
         self.neg_m22 = -self.m22
         self.neg_m23 = -self.m23
-        # (3, N): the a, b, c of each d_ij (mass_sim.vessel).
-        self.d = {name: np.asarray([getattr(p, name) for p in vessels], dtype=float).T.copy()
-                  for name in ("d11", "d22", "d23", "d32", "d33")}
+        # The a, b, c of d11 (3, N), and of d22, d23, d32, d33 stacked (each (4, N)): the
+        # four coefficients linear in |v| and |r| are evaluated in one pass.
+        self.d11 = np.asarray([p.d11 for p in vessels], dtype=float).T.copy()
+        linear = np.asarray([[getattr(p, name) for name in ("d22", "d23", "d32", "d33")]
+                             for p in vessels], dtype=float)  # (N, 4, 3)
+        self.d_linear = linear.transpose(2, 1, 0).copy()  # (3 coefficients, 4, N)
         determinant = [p.m22 * p.m33 - p.m23 * p.m23 for p in vessels]
         self.inv_m11 = _column([1.0 / p.m11 for p in vessels])
         self.inv_22 = _column([p.m33 / det for p, det in zip(vessels, determinant)])
@@ -42,21 +45,15 @@ class BatchShipModel:
         printed = np.asarray([form == "printed" for form in coriolis])
         self.printed = printed if printed.any() else None
 
-    def _linear(self, name: str, speed: np.ndarray, ar: np.ndarray) -> np.ndarray:
-        a, b, c = self.d[name]
-        return a + b * speed + c * ar
-
     def nominal_forces(self, c: np.ndarray, s: np.ndarray, xd: np.ndarray, yd: np.ndarray,
                        r: np.ndarray, u: np.ndarray, v: np.ndarray) -> Columns:
         """N = C eta_dot + D eta_dot [N, N, N m], earth frame, in calm water; ``u``, ``v``
         are the body velocities c xd + s yd, -s xd + c yd [m/s]."""
         au, av, ar = np.abs(u), np.abs(v), np.abs(r)
-        d11_a, d11_b, d11_c = self.d["d11"]
+        d11_a, d11_b, d11_c = self.d11
         d11 = d11_a + d11_b * au + d11_c * u * u
-        d22 = self._linear("d22", av, ar)
-        d23 = self._linear("d23", av, ar)
-        d32 = self._linear("d32", av, ar)
-        d33 = self._linear("d33", av, ar)
+        a, b, c_r = self.d_linear
+        d22, d23, d32, d33 = a + b * av + c_r * ar
         bx = self.m11 * r * v + d11 * u
         by = self.neg_m22 * r * u + d22 * v + d23 * r
         bn = self.neg_m23 * r * u + d32 * v + d33 * r

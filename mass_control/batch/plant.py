@@ -16,10 +16,12 @@ class BatchPlant:
         self.model = model
         self.disturbance = disturbance
 
-    def acceleration(self, t_s: float, state: np.ndarray, u_earth: Columns) -> Columns:
-        """eta_ddot [m/s^2, rad/s^2] at ``t_s`` [s] with the earth command ``u_earth``."""
+    def acceleration(self, t_s: float, state: np.ndarray, u_earth: Columns,
+                     trig: tuple[np.ndarray, np.ndarray] | None = None) -> Columns:
+        """eta_ddot [m/s^2, rad/s^2] at ``t_s`` [s] with the earth command ``u_earth``;
+        ``trig``: cos and sin of the state's yaw, if the caller has them."""
         psi, xd, yd, r = state[2], state[3], state[4], state[5]
-        c, s = np.cos(psi), np.sin(psi)
+        c, s = (np.cos(psi), np.sin(psi)) if trig is None else trig
         u, v = body_velocities(c, s, xd, yd)
         d = self.disturbance.force_earth(t_s, c, s, u, v, r)
         force = u_earth if d is None else (u_earth[0] + d[0], u_earth[1] + d[1],
@@ -28,18 +30,20 @@ class BatchPlant:
         return self.model.inverse_inertia_times(
             c, s, (force[0] - n[0], force[1] - n[1], force[2] - n[2]))
 
-    def derivative(self, t_s: float, state: np.ndarray, u_earth: Columns) -> np.ndarray:
+    def derivative(self, t_s: float, state: np.ndarray, u_earth: Columns,
+                   trig: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
         """d/dt of the (6, N) state."""
         rate = np.empty_like(state)
         rate[:3] = state[3:]
-        rate[3], rate[4], rate[5] = self.acceleration(t_s, state, u_earth)
+        rate[3], rate[4], rate[5] = self.acceleration(t_s, state, u_earth, trig)
         return rate
 
-    def advance(self, t_s: float, state: np.ndarray, u_earth: Columns,
-                dt_s: float) -> np.ndarray:
-        """The state at ``t_s + dt_s``: :func:`mass_sim.integrator.rk4_step`, column-wise."""
+    def advance(self, t_s: float, state: np.ndarray, u_earth: Columns, dt_s: float,
+                trig: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+        """The state at ``t_s + dt_s``: :func:`mass_sim.integrator.rk4_step`, column-wise;
+        ``trig``: cos and sin of the state's yaw, if the caller has them."""
         half = 0.5 * dt_s
-        k1 = self.derivative(t_s, state, u_earth)
+        k1 = self.derivative(t_s, state, u_earth, trig)
         k2 = self.derivative(t_s + half, state + half * k1, u_earth)
         k3 = self.derivative(t_s + half, state + half * k2, u_earth)
         k4 = self.derivative(t_s + dt_s, state + dt_s * k3, u_earth)
