@@ -64,11 +64,16 @@ def config_file(kind: str, name: str) -> Path:
     return path
 
 
+# libyaml's parser under PyYAML's safe constructor and resolver (the same values as
+# yaml.safe_load, about ten times faster: a campaign loads three files per case).
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def load_yaml_mapping(path: Path) -> Mapping[str, Any]:
     """A YAML file that must hold a mapping; a clear error otherwise."""
     try:
         with open(path, encoding="utf-8") as stream:
-            data = yaml.safe_load(stream)
+            data = yaml.load(stream, Loader=SAFE_LOADER)
     except (OSError, yaml.YAMLError) as error:
         raise ConfigurationError(f"cannot read {path}: {error}") from None
     if not isinstance(data, Mapping):
