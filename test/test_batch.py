@@ -191,7 +191,8 @@ def mixed_cases():
 
 def test_batch_engine_rows_equal_the_scalar_engine_rows_on_a_random_mix():
     cases = mixed_cases()
-    batched, scalar = BatchEngine().run_chunk(cases), ScalarEngine().run_chunk(cases)
+    batched = BatchEngine(min_batch=1).run_chunk(cases)
+    scalar = ScalarEngine().run_chunk(cases)
     assert [row["case_index"] for row in batched] == list(range(len(cases)))
     assert not batched[7]["bounded"] and 0.0 < batched[7]["diverged_at_s"] < 12.0
     assert sum(row["saturation_share"] > 0 for row in scalar) >= 2

@@ -29,6 +29,7 @@ from mass_sim.config_files import config_directory
 from mass_sim.validation import ConfigurationError
 
 AXES = ("x", "y", "psi")
+MIN_BATCH = 16  # BatchEngine: smaller batches run faster in the scalar loop (bench)
 VECTOR_SUFFIXES = {"_x": 0, "_y": 1, "_psi": 2}
 
 
@@ -148,44 +149,50 @@ class ScalarEngine:
 
     def run_chunk(self, cases: Sequence[Case]) -> list[dict[str, Any]]:
         """One row per case, in order."""
-        rows = []
-        for case in cases:
-            scenario = case_scenario(case)
-            schedule = sample_schedule(case.odometry_rate_hz, scenario.plant.dt_s)
-            run = simulate_law(scenario, case.law, duration_s=case.duration_s,
-                               schedule=schedule)
-            rows.append(case_row(case, scenario, schedule, run_summary(run), saturation_shares(
-                run.series, scenario.command_limits.max_abs)))
-        return rows
+        return [self.run_case(case, case_scenario(case)) for case in cases]
+
+    def run_case(self, case: Case, scenario: Scenario) -> dict[str, Any]:
+        """The row of ``case``, whose scenario is ``scenario`` (:func:`case_scenario`)."""
+        schedule = sample_schedule(case.odometry_rate_hz, scenario.plant.dt_s)
+        run = simulate_law(scenario, case.law, duration_s=case.duration_s, schedule=schedule)
+        return case_row(case, scenario, schedule, run_summary(run),
+                        saturation_shares(run.series, scenario.command_limits.max_abs))
 
 
 class BatchEngine(ScalarEngine):
     """The cases of a chunk that the batch core covers (calm water, perfect sensors, no TDE
     filters: :func:`unsupported_reason`) stepped together, one batch per step, duration and
-    odometry rate (laws mixed); the others one by one by the scalar loop. Rows in the cases' order;
-    a batched row's ``wall_s`` is its batch's wall time divided by the batch's size."""
+    odometry rate (laws mixed); the others, and batches of fewer than ``min_batch`` cases
+    (where numpy's per-call cost makes the batch slower than the scalar loop,
+    docs/performance.md), one by one by the scalar loop. Rows in the cases' order; a batched
+    row's ``wall_s`` is its batch's wall time divided by the batch's size."""
+
+    def __init__(self, min_batch: int = MIN_BATCH) -> None:
+        self.min_batch = min_batch
 
     def run_chunk(self, cases: Sequence[Case]) -> list[dict[str, Any]]:
         """One row per case, in order."""
         rows: dict[int, dict[str, Any]] = {}
         batches: dict[tuple, list[tuple[int, Scenario]]] = {}
-        scalar = []
+        scalar: list[tuple[int, Scenario]] = []
         for position, case in enumerate(cases):
             scenario = case_scenario(case)
             if unsupported_reason(scenario, case.law) is not None:
-                scalar.append(position)
+                scalar.append((position, scenario))
                 continue
             schedule = sample_schedule(case.odometry_rate_hz, scenario.plant.dt_s)
             key = (scenario.plant.dt_s, case.duration_s, schedule)
             batches.setdefault(key, []).append((position, scenario))
         for (_, duration_s, schedule), members in batches.items():
+            if len(members) < self.min_batch:
+                scalar.extend(members)
+                continue
             runs = run_batch([scenario for _, scenario in members],
                              [cases[position].law for position, _ in members], duration_s,
                              schedule)
             for (position, scenario), run in zip(members, runs, strict=True):
                 rows[position] = case_row(cases[position], scenario, schedule, run.summary,
                                           run.saturation)
-        for position, row in zip(scalar, super().run_chunk([cases[i] for i in scalar]),
-                                 strict=True):
-            rows[position] = row
+        for position, scenario in scalar:
+            rows[position] = self.run_case(cases[position], scenario)
         return [rows[position] for position in range(len(cases))]
