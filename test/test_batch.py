@@ -227,3 +227,14 @@ def test_bench_prints_rates_and_refuses_bad_sizes():
     assert bad.returncode == 2
     assert bad.stderr.strip().splitlines() == [
         "campaign: error: --sizes must be integers >= 1 separated by commas, got '0'"]
+
+
+def test_batches_under_min_batch_and_unsupported_cases_run_in_the_scalar_loop(monkeypatch):
+    def refuse(*args, **kwargs):
+        raise AssertionError("no batch expected")
+
+    monkeypatch.setattr("mass_control.campaign.engine.run_batch", refuse)
+    cases = [Case(0, "paper", 0.5, "cst", 0), Case(1, "paper", 0.5, "ast_tde", 0, sea_state=1)]
+    rows = BatchEngine(min_batch=2).run_chunk(cases)
+    assert [row["case_index"] for row in rows] == [0, 1]
+    assert [row["bounded"] for row in rows] == [True, True]
