@@ -6,6 +6,6 @@ to the last bit where numpy's arithmetic is IEEE's: ``model`` (Eq. 2-3), ``distu
 (Eq. 29), ``plant`` (RK4), ``laws`` (the three laws), ``limits`` (saturation and rate
 limits), ``controller`` (each column's law behind its limits, columns grouped by law),
 ``metrics`` (the run's metrics accumulated sample by sample) and ``closed_loop`` (the loop,
-:func:`run_batch`). Arrays hold
-one scenario per column: a 3-vector of N scenarios is (3, N), a state (6, N). Pure: no ROS.
+:func:`run_batch`). Arrays hold one scenario per column: a 3-vector of N scenarios is (3, N),
+a state (6, N). Pure: no ROS.
 """
