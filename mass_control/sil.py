@@ -59,6 +59,9 @@ def reference_arguments(args: argparse.Namespace) -> list[str]:
             "-p", f"publish_rate_hz:={1.0 / (args.duration + 2.0)}"]
 
 
+REALTIME_START_MARGIN_S = 8.0  # from the controller's activation to t = 0 of a realtime run
+
+
 def run_law(law: str, index: int, args: argparse.Namespace) -> Path:
     """One recorded SIL run; returns the bag directory."""
     bag = args.out / law
@@ -67,15 +70,19 @@ def run_law(law: str, index: int, args: argparse.Namespace) -> Path:
     monitor = SilMonitor(domain_id)
     lockstep = args.mode == "lockstep"
     clock = ["-p", f"use_sim_time:={'true' if lockstep else 'false'}"]
-    start = [] if lockstep else ["-p", f"start_time:={round(time.time() + 8.0, 3)}"]
     progress = progress_bar(args.duration, f"{law:<8}", "s", log_interval_s=10.0)
     try:
         group.start("recorder", "recorder", "-p", f"output:={bag}")
         scenario = ["-p", f"scenario:={args.scenario}"]
-        group.start("reference", "reference", *clock, *scenario, *start,
-                    *reference_arguments(args))
         group.start("controller", "controller", *clock, *scenario, "-p", f"law:={law}")
         monitor.activate("controller", STARTUP_TIMEOUT_S)
+        # Realtime: t = 0 of reference and plant is set once the controller is up, with
+        # REALTIME_START_MARGIN_S for the rest of the start-up (a start time taken at launch
+        # ran out under load, and a plant started late never got a reference: issue 12).
+        start = [] if lockstep else ["-p", "start_time:="
+                                     f"{round(time.time() + REALTIME_START_MARGIN_S, 3)}"]
+        group.start("reference", "reference", *clock, *scenario, *start,
+                    *reference_arguments(args))
         # The recorder subscribes a topic once it sees a publisher: the controller's now, the
         # plant's once it starts, which then waits for both odometry subscribers.
         monitor.wait_for_graph({("publishers", "wrench"): 1, ("subscribers", "wrench"): 1,

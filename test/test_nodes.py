@@ -1,5 +1,7 @@
 """The plant, reference and controller executables from a colcon install, over real DDS."""
 
+import time
+
 import numpy as np
 import pytest
 from geometry_msgs.msg import WrenchStamped
@@ -76,3 +78,16 @@ def test_params_file_reaches_the_controller(colcon_install, domain_id, tmp_path)
                            str(params), domain_id=domain_id)
     assert result.returncode == 2, output(result)
     assert "st_tde.Mbar[1]" in result.stderr, output(result)
+
+
+def test_a_realtime_plant_started_after_its_start_time_refuses_to_run(colcon_install,
+                                                                       domain_id):
+    """Found under load (issue 12): a plant that came up after the run's t = 0 published
+    stamps behind every reference horizon, and no wrench ever answered them."""
+    past = round(time.time() - 5.0, 3)
+    result = run_installed(colcon_install, "plant", "--ros-args", "-p", "mode:=realtime",
+                           "-p", "duration:=1.0", "-p", f"start_time:={past}",
+                           "-p", "realtime_priority:=0", domain_id=domain_id)
+    assert result.returncode == 1, output(result)
+    assert "after start_time" in result.stderr and "Traceback" not in result.stderr, \
+        output(result)

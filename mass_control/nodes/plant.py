@@ -74,6 +74,7 @@ from mass_sim.validation import ConfigurationError
 
 MODES = ("realtime", "lockstep")
 MATCH_SETTLE_S = 0.5
+LATE_START_S = 0.5  # realtime: a start this late after start_time is refused
 BUSY_TAIL_NS = 200_000  # realtime: poll the clock for the last 200 us before each tick
 
 
@@ -379,6 +380,8 @@ class PlantNode(Node):
         self._wait_for_subscribers(time.monotonic() + self.params["startup_timeout"])
         self._request_realtime_priority()
         start_ns = self._realtime_start_ns()
+        if start_ns is None:
+            return 1
         steps = self.last_step()
         report_every = max(1, round(1.0 / self.dt_s))
         started = time.monotonic_ns()
@@ -401,11 +404,19 @@ class PlantNode(Node):
         self.report(start_ns + step * self.dt_ns)
         return 0
 
-    def _realtime_start_ns(self) -> int:
+    def _realtime_start_ns(self) -> int | None:
+        """The stamp of step 0: ``start_time``, slept until (now when 0); None when it has
+        passed by more than LATE_START_S (the reference's t = 0 is that time: a plant
+        running behind it would publish stamps no reference horizon covers)."""
         start_ns = round(self.params["start_time"] * NANOSECONDS)
         now_ns = self.get_clock().now().nanoseconds
         if start_ns == 0:
             return now_ns
+        if now_ns - start_ns > LATE_START_S * NANOSECONDS:
+            self.get_logger().error(
+                f"realtime: started {(now_ns - start_ns) / NANOSECONDS:.2f} s after start_time "
+                f"= {self.params['start_time']:.3f}; give a later start_time")
+            return None
         wake = time.monotonic() + (start_ns - now_ns) / NANOSECONDS
         while running(self) and time.monotonic() < wake:  # a Ctrl-C does not wait for it
             time.sleep(max(0.0, min(POLL_PERIOD_S, wake - time.monotonic())))
