@@ -224,3 +224,40 @@ def test_a_start_3_5_rad_off_the_reference_heading_turns_the_short_way_as_offlin
     expected = body_wrench_from_command(3.5, tuple(offline.series.u_earth[0]))
     assert answer.tau_body == pytest.approx(expected, rel=1e-9, abs=1e-9)
     assert core.law.sliding_surface[2] == pytest.approx(offline.series.sliding_surface[0, 2])
+
+
+# --- the applied command ------------------------------------------------------------------
+
+
+def _still_core(paper):
+    """ST-TDE behind the core, the ship held still at one pose (acc_hat = 0, N = 0: the next
+    TDE estimate is exactly the U_{k-1} the law believes was applied)."""
+    core = core_for(paper, "st_tde")
+    still = odometry_from_state((5.0, 5.0, 0.3, 0.0, 0.0, 0.0))
+    return core, still
+
+
+def test_a_report_of_another_applied_wrench_becomes_the_tdes_previous_command(paper):
+    """The plant held an older wrench (a late answer): the estimate at the next sample is
+    built on that wrench, J(psi) tau_held, not on the one the controller sent."""
+    core, still = _still_core(paper)
+    sent = core.on_odometry(0, *FRAMES, still, 0).tau_body
+    held = (0.5, -0.25, 0.125)
+    core.on_applied(MS, held)
+    core.on_odometry(MS, *FRAMES, still, MS)
+    assert core.law.tde_estimate == pytest.approx(command_from_body_wrench(0.3, held),
+                                                  abs=1e-12)
+    assert core.applied_corrections == 1
+    assert sent != held
+
+
+def test_a_report_of_the_sent_wrench_or_none_changes_nothing(paper):
+    """Lockstep: the plant applied what was sent; the law's own U_{k-1} stands to the bit."""
+    reported, unreported = _still_core(paper), _still_core(paper)
+    first = reported[0].on_odometry(0, *FRAMES, reported[1], 0).tau_body
+    unreported[0].on_odometry(0, *FRAMES, unreported[1], 0)
+    reported[0].on_applied(MS, first)
+    a = reported[0].on_odometry(MS, *FRAMES, reported[1], MS)
+    b = unreported[0].on_odometry(MS, *FRAMES, unreported[1], MS)
+    assert a.tau_body == b.tau_body
+    assert reported[0].applied_corrections == 0

@@ -175,6 +175,7 @@ def test_lockstep_in_a_sea_with_late_lossy_noisy_sensors_equals_simulate_noise_f
                                                        odometry_sample(item.message))
     odom, truth = samples["odom"], samples["plant/ground_truth"]
     _assert_the_bag_holds_the_sea(tmp_path / "run" / "ast_tde", scenario)
+    _assert_the_plant_reports_what_it_applied(tmp_path / "run" / "ast_tde")
     assert len(truth) == 5000
     assert set(odom) == set(noise)  # the same steps lost (3 for latency, ~5 % dropped)
     assert 0.03 * 5000 < 5000 - len(odom) < 0.07 * 5000
@@ -220,3 +221,24 @@ def _assert_the_bag_holds_the_sea(bag_path, scenario):
                                                           rel=0.5)
     elevation = [m.point.z for m in topics["environment/wave_elevation"].values()]
     assert 0.0 < np.std(elevation) < state.hs_m / scenario.plant.vessel.scale
+
+
+def _assert_the_plant_reports_what_it_applied(bag_path):
+    """plant/applied_wrench before each published sample: the newest wrench stamped before
+    it (zero before the first), the held command, also across lost samples; in lockstep the
+    controller is never corrected (it sent that wrench)."""
+    from mass_control.bag.reader import BagReader
+    from mass_control.messages.convert import ns_from_time
+    reports, wrenches = {}, {}
+    with BagReader(bag_path) as bag:
+        topics = {bag.find_topic("plant/applied_wrench").name: reports,
+                  bag.find_topic("wrench").name: wrenches}
+        for item in bag.messages(list(topics)):
+            wrench = item.message.wrench
+            topics[item.topic].setdefault(ns_from_time(item.message.header.stamp),
+                                          (wrench.force.x, wrench.force.y, wrench.torque.z))
+    answered = sorted(wrenches)
+    assert len(reports) > 4500
+    for stamp, applied in reports.items():
+        before = [s for s in answered if s < stamp]
+        assert applied == (wrenches[before[-1]] if before else (0.0, 0.0, 0.0)), stamp

@@ -9,10 +9,18 @@ history, no jump from stale differences). Before the first reference there is no
 track: no answer (counted); a reference that runs out later is a fault. Without valid
 odometry for the guard's timeout, :meth:`ControllerCore.watchdog` answers a zero wrench at
 once and then once a second. The node only moves bytes.
+
+The applied command (issue 12): the TDE laws' U_{k-1} is the command that was really applied
+over the last interval. A plant (or bridge) that reports it (:meth:`ControllerCore.on_applied`:
+the body wrench it held over the interval that ends at odometry stamp t_k) corrects the law's
+assumption at sample k whenever that wrench is not the one the controller sent last (a late
+answer: the plant held the older one); without a report the law keeps its own. Equal
+reports change nothing, so a lockstep run is the same to the bit.
 """
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 
 from mass_control.controller.guard import OK, WAITING, OdometryGuard
@@ -21,10 +29,11 @@ from mass_control.controller.limits import ZERO, CommandLimits, LimitedLaw
 from mass_control.laws import ControlLaw
 from mass_control.reference.horizon import ReferenceHorizon
 from mass_sim.kinematics import Vec3
-from mass_sim.measurement import OdometrySample
+from mass_sim.measurement import OdometrySample, command_from_body_wrench
 from mass_sim.timing import NANOSECONDS
 
 WATCHDOG_PERIOD_NS = NANOSECONDS  # a zero wrench once a second while odometry is timed out
+APPLIED_REPORTS_KEPT = 64  # reports of the applied wrench waiting for their odometry
 
 
 @dataclass(frozen=True)
@@ -48,11 +57,31 @@ class ControllerCore:
         self.last_stamp_ns = -1  # the newest stamp of any answer given
         self._heading = HeadingContinuity()
         self._last_watchdog_ns: int | None = None
+        self._applied: OrderedDict[int, Vec3] = OrderedDict()  # odometry stamp -> tau held
+        self._sent: tuple[Vec3, float] | None = None  # last law answer: tau, its yaw [rad]
+        self.applied_corrections = 0  # samples whose U_{k-1} the report corrected
 
     def restart(self) -> None:
         """Forget the law's history (activation, recovery after a fault)."""
         self.limited.reset()
         self._heading.restart()
+        self._sent = None
+
+    def on_applied(self, stamp_ns: int, tau_body: Vec3) -> None:
+        """The body wrench [N, N, N m] the plant held over the interval ending at the
+        odometry stamped ``stamp_ns`` (kept until that sample comes)."""
+        self._applied[stamp_ns] = tau_body
+        while len(self._applied) > APPLIED_REPORTS_KEPT:
+            self._applied.popitem(last=False)
+
+    def _correct_applied(self, stamp_ns: int) -> None:
+        """Tell the law what was applied before sample ``stamp_ns``, if a report says it
+        was not the controller's last answer."""
+        applied = self._applied.pop(stamp_ns, None)
+        if applied is None or self._sent is None or applied == self._sent[0]:
+            return
+        self.law.set_applied_command(command_from_body_wrench(self._sent[1], applied))
+        self.applied_corrections += 1
 
     def on_odometry(self, stamp_ns: int, frame_id: str, child_frame_id: str,
                     sample: OdometrySample, now_ns: int) -> Answer | None:
@@ -82,7 +111,10 @@ class ControllerCore:
             self.restart()
         self._heading.commit(eta[2], psi_d)
         desired = ((position_d[0], position_d[1], psi_d), velocity_d, acceleration_d)
-        return Answer(stamp_ns, self.limited.step(stamp_ns, eta, eta_dot, desired))
+        self._correct_applied(stamp_ns)
+        tau = self.limited.step(stamp_ns, eta, eta_dot, desired)
+        self._sent = (tau, eta[2])
+        return Answer(stamp_ns, tau)
 
     def watchdog(self, now_ns: int, clock_ns: int) -> Answer | None:
         """The zero wrench to send while odometry is timed out at ``now_ns`` (the timeout

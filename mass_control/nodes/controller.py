@@ -4,8 +4,11 @@ Subscribes ``odom`` (nav_msgs/Odometry) and ``reference`` (MultiDOFJointTrajecto
 publishes ``wrench`` (body frame, stamped with the odometry stamp it answers) and the debug
 topics ``controller/sliding_surface``, ``controller/gains/k1``, ``controller/gains/k2`` and,
 for the TDE laws, ``controller/tde_estimate`` (earth frame). One law step per odometry
-message, with the message stamps as the only time base. Commands are published only while
-the node is active; ``autostart:=true`` configures and activates it at start-up.
+message, with the message stamps as the only time base. ``applied_wrench_topic``
+(default ``plant/applied_wrench``; empty: none) carries what the plant really applied before
+each sample, which the TDE laws take as U_{k-1} (:class:`ControllerCore`). Commands are
+published only while the node is active; ``autostart:=true`` configures and activates it at
+start-up.
 
 ``scenario`` (a preset or a YAML path) gives the nominal model (the scenario's vessel and
 Coriolis form), the law's gains (config/laws/<law>.yaml with the scenario's overrides) and
@@ -38,6 +41,7 @@ from mass_control.laws import LAW_NAMES
 from mass_control.messages.cdr import (
     StampedEncoder,
     decode_odometry,
+    decode_wrench,
     encode_vector3,
     encode_wrench,
 )
@@ -48,7 +52,7 @@ from mass_control.reference.horizon import ReferenceHorizon
 from mass_control.ros.node_main import run_node
 from mass_control.ros.parameters import ParameterSpec, declare_parameters, scenario_parameter
 from mass_control.ros.qos import CONTROL_QOS, REFERENCE_QOS, control_qos
-from mass_control.ros.wait_loop import spin_hot_subscription
+from mass_control.ros.wait_loop import spin_hot_subscription, take_raw
 from mass_control.scenario import Scenario, load_scenario
 from mass_sim.timing import NANOSECONDS
 
@@ -67,6 +71,9 @@ def common_parameters(limits: CommandLimits) -> list[ParameterSpec]:
         ParameterSpec("child_frame_id", "base_link_frd", "expected body frame (wrench frame)",
                       kind="str"),
         ParameterSpec("autostart", False, "configure and activate at start-up", kind="bool"),
+        ParameterSpec("applied_wrench_topic", "plant/applied_wrench", "the body wrench the "
+                      "plant applied before each sample, for the TDE's U_{k-1} (empty: none)",
+                      kind="str"),
         ParameterSpec("odom_timeout", 0.5, "no valid odometry for this long [s] (own steady "
                       "clock; sim time under use_sim_time): fault, zero wrench; also the "
                       "stamp gap that restarts the law",
@@ -138,6 +145,7 @@ class ControllerNode(LifecycleNode):
         self._outputs: dict[str, Any] = {}
         self._inputs: list[Any] = []
         self.odometry_subscription: Subscription | None = None
+        self.applied_subscription: Subscription | None = None
         self._report_timer = None
         if self.params["autostart"]:
             self.trigger_configure()
@@ -160,6 +168,11 @@ class ControllerNode(LifecycleNode):
             raw=True)
         self._inputs = [self.odometry_subscription, self.create_subscription(
             MultiDOFJointTrajectory, "reference", self.on_reference, REFERENCE_QOS)]
+        if self.params["applied_wrench_topic"]:
+            self.applied_subscription = self.create_subscription(
+                WrenchStamped, self.params["applied_wrench_topic"], self.on_applied,
+                CONTROL_QOS, raw=True)
+            self._inputs.append(self.applied_subscription)
         self._report_timer = self.create_timer(1.0, self.report)
         return TransitionCallbackReturn.SUCCESS
 
@@ -181,7 +194,7 @@ class ControllerNode(LifecycleNode):
         if self._report_timer is not None:
             self.destroy_timer(self._report_timer)
         self._outputs, self._inputs, self._report_timer = {}, [], None
-        self.odometry_subscription = None
+        self.odometry_subscription = self.applied_subscription = None
         return TransitionCallbackReturn.SUCCESS
 
     # --- data --------------------------------------------------------------------------
@@ -196,6 +209,15 @@ class ControllerNode(LifecycleNode):
         except ValueError:
             self.counters["bad_reference"] += 1
 
+    def on_applied(self, data: bytes) -> None:
+        """A report of the wrench the plant applied before the sample of its stamp."""
+        try:
+            stamp_ns, _, tau_body = decode_wrench(data)
+        except ValueError:
+            self.counters["bad_message"] += 1
+            return
+        self.core.on_applied(stamp_ns, tau_body)
+
     def on_odometry(self, data: bytes) -> None:
         """One law step: measurement, reference at the same stamp, command, publish.
 
@@ -209,6 +231,9 @@ class ControllerNode(LifecycleNode):
         except ValueError:
             self.counters["bad_message"] += 1
             return
+        if self.applied_subscription is not None:  # the report precedes its sample
+            for report, _ in take_raw(self.applied_subscription):
+                self.on_applied(report)
         # Receipt time for the timeout: under use_sim_time the sample's own stamp (sim time;
         # the node's ROS clock follows /clock only at the service ticks and lags).
         received_ns = stamp_ns if self._sim_time else time.monotonic_ns()
@@ -278,7 +303,8 @@ class ControllerNode(LifecycleNode):
         values = {"law": self.core.law.name, "active": active, "state": guard.state,
                   "last_fault": guard.reason or "", "recoveries": guard.recoveries,
                   "gaps": guard.gaps, "no_reference": self.core.no_reference,
-                  "saturated_samples": self.core.saturated_samples, **self.counters,
+                  "saturated_samples": self.core.saturated_samples,
+                  "applied_corrections": self.core.applied_corrections, **self.counters,
                   **{f"fault_{kind}": count for kind, count in guard.faults.items()}}
         self._diagnostics.publish(diagnostic_array(
             self.get_clock().now().nanoseconds, "mass_control: controller", self.get_name(),

@@ -4,7 +4,10 @@ Integrates at ``rate_hz`` and publishes ``odom`` (nav_msgs/Odometry: what the sc
 sensors measure; the true state with perfect sensors) and ``plant/disturbance`` (the true
 U_d, earth frame, the sea's load included) every ``rate_hz / odometry_rate_hz`` steps (every
 step by default; e.g. 50 Hz odometry from a 1 kHz plant, like an INS), and ``/diagnostics``;
-subscribes ``wrench`` (body frame, held between samples). With noisy sensors it also
+subscribes ``wrench`` (body frame, held between samples). Before each odometry sample it
+publishes ``plant/applied_wrench`` (WrenchStamped, body frame, stamped with that sample's
+stamp): the wrench it held over the step that ends there, which the controller's TDE takes
+as U_{k-1} when it is not the one it sent (a late answer). With noisy sensors it also
 publishes the true state on ``plant/ground_truth`` (same type, frames and stamps; a sample the
 sensors lose is still published there). In a sea, at ``environment_rate_hz``: the sea at the
 vessel on ``environment/wrench`` (U_env, earth frame), ``environment/wind`` and
@@ -165,6 +168,10 @@ class PlantNode(Node):
         self._odometry = OdometryEncoder(self.params["frame_id"], self.params["child_frame_id"])
         self._disturbance = StampedEncoder(self.params["frame_id"], 6)
         self._vector = StampedEncoder(self.params["frame_id"], 3)
+        self._body_wrench = StampedEncoder(self.params["child_frame_id"], 6)
+        self.applied_tau = (0.0, 0.0, 0.0)  # the body wrench held over the last step
+        self.applied_publisher = self.create_publisher(WrenchStamped, "plant/applied_wrench",
+                                                       CONTROL_QOS)
         self.odom_publisher = self.create_publisher(Odometry, "odom", CONTROL_QOS)
         self.truth_publisher = (None if self.sensor is None else
                                 self.create_publisher(Odometry, "plant/ground_truth",
@@ -237,6 +244,8 @@ class PlantNode(Node):
         if measured is None:
             self.counters["sensor_lost"] += 1
         else:
+            self.applied_publisher.publish(encode_wrench(self._body_wrench, stamp_ns,
+                                                         self.applied_tau))
             self._last_odometry = self._odometry.encode(stamp_ns, measured)
             self.odom_publisher.publish(self._last_odometry)
             self.published = True
@@ -274,6 +283,7 @@ class PlantNode(Node):
             self.counters["samples"] += 1
             if self.hold.stamp_ns == stamp_ns:
                 self.counters["same_step"] += 1
+        self.applied_tau = tau
         u_earth = command_from_body_wrench(self.state[2], tau)
         self.state = self.plant.advance(step * self.dt_s, self.state, u_earth, self.dt_s)
         self.counters["steps"] += 1
