@@ -11,6 +11,7 @@ velocities) further: measured 2026-12-15, 4.7e-5 on its chattering index and 3.6
 mean |e|; it is held to 1e-4 and 1e-8 there, the TDE laws to 1e-9 (they agree to 4e-12).
 """
 
+import bisect
 import json
 import math
 import subprocess
@@ -240,5 +241,5 @@ def _assert_the_plant_reports_what_it_applied(bag_path):
     answered = sorted(wrenches)
     assert len(reports) > 4500
     for stamp, applied in reports.items():
-        before = [s for s in answered if s < stamp]
-        assert applied == (wrenches[before[-1]] if before else (0.0, 0.0, 0.0)), stamp
+        index = bisect.bisect_left(answered, stamp)  # the wrenches stamped before it
+        assert applied == (wrenches[answered[index - 1]] if index else (0.0, 0.0, 0.0)), stamp
