@@ -26,13 +26,16 @@ KEEP_ALL = QoSProfile(depth=20000, reliability=ReliabilityPolicy.RELIABLE)
 def test_realtime_loop_closes_and_the_ship_converges(nodes, domain_id):
     recorder = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL),
                                          "wrench": (WrenchStamped, KEEP_ALL)})
-    start_time = round(time.time() + 5.0, 3)  # time for discovery before the first sample
+    start_time = round(time.time() + 10.0, 3)  # time for discovery before the first sample
     try:
         nodes.start("reference", "reference", "--ros-args", "-p", f"start_time:={start_time}")
         nodes.start("controller", "controller", "--ros-args", "-p", "law:=cst",
                     "-p", "autostart:=true")
+        # The plant waits for both odometry subscriptions (the controller and this test's),
+        # or under load this test's matched seconds late and missed the start (3027 of 5000).
         nodes.start("plant", "plant", "--ros-args", "-p", "mode:=realtime", "-p",
-                    "duration:=5.0", "-p", f"start_time:={start_time}")
+                    "duration:=5.0", "-p", f"start_time:={start_time}",
+                    "-p", "wait_for_subscribers:=2")
         assert nodes.wait("plant", timeout=60) == 0, nodes.log("plant")
         time.sleep(0.5)
     finally:

@@ -77,7 +77,9 @@ from mass_sim.validation import ConfigurationError
 
 MODES = ("realtime", "lockstep")
 MATCH_SETTLE_S = 0.5
-LATE_START_S = 0.5  # realtime: a start this late after start_time is refused
+# Realtime: a start this late after start_time is refused: the reference node's horizon
+# begins one point spacing (0.1 s) before its clock, so later stamps would precede it.
+LATE_START_S = 0.05
 BUSY_TAIL_NS = 200_000  # realtime: poll the clock for the last 200 us before each tick
 
 
