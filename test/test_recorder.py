@@ -127,7 +127,7 @@ def test_killed_recorder_is_recovered(nodes, domain_id, tmp_path):
     peer.node.create_subscription(
         Odometry, "odom",
         lambda m: received.append((time.time_ns(), ns_from_time(m.header.stamp))), KEEP_ALL)
-    start_time = round(time.time() + 4.0, 3)
+    start_time = round(time.time() + 10.0, 3)  # discovery of three subscribers, under load
     try:
         nodes.start("recorder", "recorder", "--ros-args", "-p", f"output:={bag}")
         nodes.start("reference", "reference", "--ros-args", "-p", f"start_time:={start_time}")
