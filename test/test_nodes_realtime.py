@@ -109,13 +109,14 @@ def test_initial_state_parameter_sets_the_first_odometry(nodes, domain_id):
     recorder = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL)})
     try:
         nodes.start("plant", "plant", "--ros-args", "-p", "mode:=realtime",
-                    "-p", "initial_eta:=[5.0, -2.0, 0.5]", "-p", "duration:=0")
+                    "-p", "initial_eta:=[5.0, -2.0, 0.5]", "-p", "duration:=0",
+                    "-p", "wait_for_subscribers:=1")  # this test's: it sees step 0
         first = recorder.wait_for("odom", 1, timeout=30)[0]
     finally:
         recorder.close()
     pose = first.pose.pose
-    # The recorder may join a few steps late; without a command the ship drifts only by the
-    # Eq. 29 disturbance, micrometres in the first second.
+    # Without a command the ship drifts only by the Eq. 29 disturbance, micrometres in the
+    # first second, should a sample be missed all the same.
     assert (pose.position.x, pose.position.y) == pytest.approx((5.0, -2.0), abs=1e-3)
     assert 2.0 * math.atan2(pose.orientation.z, pose.orientation.w) == pytest.approx(0.5,
                                                                                     abs=1e-3)
