@@ -26,13 +26,16 @@ KEEP_ALL = QoSProfile(depth=20000, reliability=ReliabilityPolicy.RELIABLE)
 def test_realtime_loop_closes_and_the_ship_converges(nodes, domain_id):
     recorder = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL),
                                          "wrench": (WrenchStamped, KEEP_ALL)})
-    start_time = round(time.time() + 5.0, 3)  # time for discovery before the first sample
+    start_time = round(time.time() + 10.0, 3)  # time for discovery before the first sample
     try:
         nodes.start("reference", "reference", "--ros-args", "-p", f"start_time:={start_time}")
         nodes.start("controller", "controller", "--ros-args", "-p", "law:=cst",
                     "-p", "autostart:=true")
+        # The plant waits for both odometry subscriptions (the controller and this test's),
+        # or under load this test's matched seconds late and missed the start (3027 of 5000).
         nodes.start("plant", "plant", "--ros-args", "-p", "mode:=realtime", "-p",
-                    "duration:=5.0", "-p", f"start_time:={start_time}")
+                    "duration:=5.0", "-p", f"start_time:={start_time}",
+                    "-p", "wait_for_subscribers:=2")
         assert nodes.wait("plant", timeout=60) == 0, nodes.log("plant")
         time.sleep(0.5)
     finally:
@@ -106,13 +109,14 @@ def test_initial_state_parameter_sets_the_first_odometry(nodes, domain_id):
     recorder = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL)})
     try:
         nodes.start("plant", "plant", "--ros-args", "-p", "mode:=realtime",
-                    "-p", "initial_eta:=[5.0, -2.0, 0.5]", "-p", "duration:=0")
+                    "-p", "initial_eta:=[5.0, -2.0, 0.5]", "-p", "duration:=0",
+                    "-p", "wait_for_subscribers:=1")  # this test's: it sees step 0
         first = recorder.wait_for("odom", 1, timeout=30)[0]
     finally:
         recorder.close()
     pose = first.pose.pose
-    # The recorder may join a few steps late; without a command the ship drifts only by the
-    # Eq. 29 disturbance, micrometres in the first second.
+    # Without a command the ship drifts only by the Eq. 29 disturbance, micrometres in the
+    # first second, should a sample be missed all the same.
     assert (pose.position.x, pose.position.y) == pytest.approx((5.0, -2.0), abs=1e-3)
     assert 2.0 * math.atan2(pose.orientation.z, pose.orientation.w) == pytest.approx(0.5,
                                                                                     abs=1e-3)

@@ -4,7 +4,10 @@ Integrates at ``rate_hz`` and publishes ``odom`` (nav_msgs/Odometry: what the sc
 sensors measure; the true state with perfect sensors) and ``plant/disturbance`` (the true
 U_d, earth frame, the sea's load included) every ``rate_hz / odometry_rate_hz`` steps (every
 step by default; e.g. 50 Hz odometry from a 1 kHz plant, like an INS), and ``/diagnostics``;
-subscribes ``wrench`` (body frame, held between samples). With noisy sensors it also
+subscribes ``wrench`` (body frame, held between samples). Before each odometry sample it
+publishes ``plant/applied_wrench`` (WrenchStamped, body frame, stamped with that sample's
+stamp): the wrench it held over the step that ends there, which the controller's TDE takes
+as U_{k-1} when it is not the one it sent (a late answer). With noisy sensors it also
 publishes the true state on ``plant/ground_truth`` (same type, frames and stamps; a sample the
 sensors lose is still published there). In a sea, at ``environment_rate_hz``: the sea at the
 vessel on ``environment/wrench`` (U_env, earth frame), ``environment/wind`` and
@@ -74,6 +77,9 @@ from mass_sim.validation import ConfigurationError
 
 MODES = ("realtime", "lockstep")
 MATCH_SETTLE_S = 0.5
+# Realtime: a start this late after start_time is refused: the reference node's horizon
+# begins one point spacing (0.1 s) before its clock, so later stamps would precede it.
+LATE_START_S = 0.05
 BUSY_TAIL_NS = 200_000  # realtime: poll the clock for the last 200 us before each tick
 
 
@@ -164,6 +170,10 @@ class PlantNode(Node):
         self._odometry = OdometryEncoder(self.params["frame_id"], self.params["child_frame_id"])
         self._disturbance = StampedEncoder(self.params["frame_id"], 6)
         self._vector = StampedEncoder(self.params["frame_id"], 3)
+        self._body_wrench = StampedEncoder(self.params["child_frame_id"], 6)
+        self.applied_tau = (0.0, 0.0, 0.0)  # the body wrench held over the last step
+        self.applied_publisher = self.create_publisher(WrenchStamped, "plant/applied_wrench",
+                                                       CONTROL_QOS)
         self.odom_publisher = self.create_publisher(Odometry, "odom", CONTROL_QOS)
         self.truth_publisher = (None if self.sensor is None else
                                 self.create_publisher(Odometry, "plant/ground_truth",
@@ -236,6 +246,8 @@ class PlantNode(Node):
         if measured is None:
             self.counters["sensor_lost"] += 1
         else:
+            self.applied_publisher.publish(encode_wrench(self._body_wrench, stamp_ns,
+                                                         self.applied_tau))
             self._last_odometry = self._odometry.encode(stamp_ns, measured)
             self.odom_publisher.publish(self._last_odometry)
             self.published = True
@@ -273,6 +285,7 @@ class PlantNode(Node):
             self.counters["samples"] += 1
             if self.hold.stamp_ns == stamp_ns:
                 self.counters["same_step"] += 1
+        self.applied_tau = tau
         u_earth = command_from_body_wrench(self.state[2], tau)
         self.state = self.plant.advance(step * self.dt_s, self.state, u_earth, self.dt_s)
         self.counters["steps"] += 1
@@ -379,6 +392,8 @@ class PlantNode(Node):
         self._wait_for_subscribers(time.monotonic() + self.params["startup_timeout"])
         self._request_realtime_priority()
         start_ns = self._realtime_start_ns()
+        if start_ns is None:
+            return 1
         steps = self.last_step()
         report_every = max(1, round(1.0 / self.dt_s))
         started = time.monotonic_ns()
@@ -401,11 +416,19 @@ class PlantNode(Node):
         self.report(start_ns + step * self.dt_ns)
         return 0
 
-    def _realtime_start_ns(self) -> int:
+    def _realtime_start_ns(self) -> int | None:
+        """The stamp of step 0: ``start_time``, slept until (now when 0); None when it has
+        passed by more than LATE_START_S (the reference's t = 0 is that time: a plant
+        running behind it would publish stamps no reference horizon covers)."""
         start_ns = round(self.params["start_time"] * NANOSECONDS)
         now_ns = self.get_clock().now().nanoseconds
         if start_ns == 0:
             return now_ns
+        if now_ns - start_ns > LATE_START_S * NANOSECONDS:
+            self.get_logger().error(
+                f"realtime: started {(now_ns - start_ns) / NANOSECONDS:.2f} s after start_time "
+                f"= {self.params['start_time']:.3f}; give a later start_time")
+            return None
         wake = time.monotonic() + (start_ns - now_ns) / NANOSECONDS
         while running(self) and time.monotonic() < wake:  # a Ctrl-C does not wait for it
             time.sleep(max(0.0, min(POLL_PERIOD_S, wake - time.monotonic())))
