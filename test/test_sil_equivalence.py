@@ -11,7 +11,6 @@ velocities) further: measured 2026-12-15, 4.7e-5 on its chattering index and 3.6
 mean |e|; it is held to 1e-4 and 1e-8 there, the TDE laws to 1e-9 (they agree to 4e-12).
 """
 
-import bisect
 import json
 import math
 import subprocess
@@ -225,21 +224,10 @@ def _assert_the_bag_holds_the_sea(bag_path, scenario):
 
 
 def _assert_the_plant_reports_what_it_applied(bag_path):
-    """plant/applied_wrench before each published sample: the newest wrench stamped before
-    it (zero before the first), the held command, also across lost samples; in lockstep the
-    controller is never corrected (it sent that wrench)."""
+    """plant/applied_wrench only where the plant held something else than the answer to the
+    previous sample: in lockstep never (every wrench answers its own sample, across lost
+    samples too), so the bags carry no extra 1 kHz stream."""
     from mass_control.bag.reader import BagReader
-    from mass_control.messages.convert import ns_from_time
-    reports, wrenches = {}, {}
     with BagReader(bag_path) as bag:
-        topics = {bag.find_topic("plant/applied_wrench").name: reports,
-                  bag.find_topic("wrench").name: wrenches}
-        for item in bag.messages(list(topics)):
-            wrench = item.message.wrench
-            topics[item.topic].setdefault(ns_from_time(item.message.header.stamp),
-                                          (wrench.force.x, wrench.force.y, wrench.torque.z))
-    answered = sorted(wrenches)
-    assert len(reports) > 4500
-    for stamp, applied in reports.items():
-        index = bisect.bisect_left(answered, stamp)  # the wrenches stamped before it
-        assert applied == (wrenches[answered[index - 1]] if index else (0.0, 0.0, 0.0)), stamp
+        summary = bag.find_topic("plant/applied_wrench")
+        assert summary is None or summary.count == 0

@@ -1,19 +1,19 @@
 """``plant``: the simulated ship as a ROS 2 node (docs/nodes.md).
 
-Integrates at ``rate_hz`` and publishes ``odom`` (nav_msgs/Odometry: what the scenario's
-sensors measure; the true state with perfect sensors) and ``plant/disturbance`` (the true
-U_d, earth frame, the sea's load included) every ``rate_hz / odometry_rate_hz`` steps (every
-step by default; e.g. 50 Hz odometry from a 1 kHz plant, like an INS), and ``/diagnostics``;
-subscribes ``wrench`` (body frame, held between samples). Before each odometry sample it
-publishes ``plant/applied_wrench`` (WrenchStamped, body frame, stamped with that sample's
-stamp): the wrench it held over the step that ends there, which the controller's TDE takes
-as U_{k-1} when it is not the one it sent (a late answer). With noisy sensors it also
-publishes the true state on ``plant/ground_truth`` (same type, frames and stamps; a sample the
-sensors lose is still published there). In a sea, at ``environment_rate_hz``: the sea at the
-vessel on ``environment/wrench`` (U_env, earth frame), ``environment/wind`` and
-``environment/current`` (the air's and water's velocity over ground, Vector3Stamped, earth
-frame [m/s]) and ``environment/wave_elevation`` (PointStamped: the free surface above the body
-origin, NED, z = -elevation). Modes:
+Integrates at ``rate_hz`` and publishes ``odom`` (nav_msgs/Odometry: what the scenario's sensors
+measure; the true state with perfect sensors) and ``plant/disturbance`` (the true U_d, earth
+frame, the sea's load included) every ``rate_hz / odometry_rate_hz`` steps (every step by
+default; e.g. 50 Hz odometry from a 1 kHz plant, like an INS), and ``/diagnostics``; subscribes
+``wrench`` (body frame, held between samples). Before an odometry sample whose last step did not
+hold the wrench answering the previous sample (a late answer, a timeout), it publishes
+``plant/applied_wrench`` (WrenchStamped, body frame, stamped with that sample's stamp): the
+wrench it held over that step, which the controller's TDE takes as U_{k-1}. With noisy sensors
+it also publishes the true state on ``plant/ground_truth`` (same type, frames and stamps; a
+sample the sensors lose is still published there). In a sea, at ``environment_rate_hz``: the sea
+at the vessel on ``environment/wrench`` (U_env, earth frame), ``environment/wind`` and
+``environment/current`` (the air's and water's velocity over ground, Vector3Stamped, earth frame
+[m/s]) and ``environment/wave_elevation`` (PointStamped: the free surface above the body origin,
+NED, z = -elevation). Modes:
 
 - ``lockstep``: publishes ``/clock`` and the odometry of a sampled step k, waits
   for the wrench stamped t_k (up to ``lockstep_timeout`` of wall time; then the step is
@@ -172,6 +172,8 @@ class PlantNode(Node):
         self._vector = StampedEncoder(self.params["frame_id"], 3)
         self._body_wrench = StampedEncoder(self.params["child_frame_id"], 6)
         self.applied_tau = (0.0, 0.0, 0.0)  # the body wrench held over the last step
+        self.answered_tau: tuple | None = None  # the wrench answering the last sample, if held
+        self._last_sample_ns: int | None = None  # the stamp of the last published odometry
         self.applied_publisher = self.create_publisher(WrenchStamped, "plant/applied_wrench",
                                                        CONTROL_QOS)
         self.odom_publisher = self.create_publisher(Odometry, "odom", CONTROL_QOS)
@@ -246,8 +248,11 @@ class PlantNode(Node):
         if measured is None:
             self.counters["sensor_lost"] += 1
         else:
-            self.applied_publisher.publish(encode_wrench(self._body_wrench, stamp_ns,
-                                                         self.applied_tau))
+            if self.applied_tau != self.answered_tau:  # only what the controller cannot know
+                self.applied_publisher.publish(encode_wrench(self._body_wrench, stamp_ns,
+                                                             self.applied_tau))
+            self.answered_tau = None  # until the wrench answering this sample is held
+            self._last_sample_ns = stamp_ns
             self._last_odometry = self._odometry.encode(stamp_ns, measured)
             self.odom_publisher.publish(self._last_odometry)
             self.published = True
@@ -286,6 +291,8 @@ class PlantNode(Node):
             if self.hold.stamp_ns == stamp_ns:
                 self.counters["same_step"] += 1
         self.applied_tau = tau
+        if self.hold.stamp_ns == self._last_sample_ns and tau == self.hold.tau_body:
+            self.answered_tau = tau  # what the controller sent for the last sample
         u_earth = command_from_body_wrench(self.state[2], tau)
         self.state = self.plant.advance(step * self.dt_s, self.state, u_earth, self.dt_s)
         self.counters["steps"] += 1
