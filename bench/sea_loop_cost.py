@@ -14,6 +14,7 @@ column is the excess over calm against the 10 us budget of issue 10.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import os
 import platform
@@ -39,10 +40,9 @@ def _scenario(overrides: dict, loads: list[str] | None) -> Scenario:
     scenario = load_scenario("paper", overrides)
     if loads is None:
         return scenario
-    environment = scenario.plant.environment.__class__(
-        **{**scenario.plant.environment.__dict__, "loads": tuple(loads)})
-    plant = scenario.plant.__class__(**{**scenario.plant.__dict__, "environment": environment})
-    return scenario.__class__(**{**scenario.__dict__, "plant": plant})
+    environment = dataclasses.replace(scenario.plant.environment, loads=tuple(loads))
+    return dataclasses.replace(scenario, plant=dataclasses.replace(scenario.plant,
+                                                                   environment=environment))
 
 
 def _cpu_us_per_step(scenario: Scenario, law: str, steps: int) -> float:
