@@ -10,6 +10,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -64,8 +65,10 @@ def odom_stamps(bag: Path) -> list[int]:
 
 
 def record_lockstep_run(nodes, domain_id: int, bag: Path, duration_s: float,
-                        *recorder_args: str, reference_subscribers: int = 2) -> None:
-    """Recorder first, then reference + controller (sim time), then a lockstep plant run."""
+                        *recorder_args: str, reference_subscribers: int = 2,
+                        during_run: Callable[[], None] | None = None) -> None:
+    """Recorder first, then reference + controller (sim time), then a lockstep plant run
+    (``during_run`` is called once the plant is started)."""
     graph = TopicRecorder(domain_id, {})
     try:
         nodes.start("recorder", "recorder", "--ros-args", "-p", f"output:={bag}",
@@ -82,6 +85,8 @@ def record_lockstep_run(nodes, domain_id: int, bag: Path, duration_s: float,
         time.sleep(0.5)
         nodes.start("plant", "plant", "--ros-args", "-p", "mode:=lockstep",
                     "-p", f"duration:={duration_s}", "-p", "wait_for_subscribers:=2")
+        if during_run is not None:
+            during_run()
         assert nodes.wait("plant", timeout=90) == 0, nodes.log("plant")
         time.sleep(0.5)  # the last wrench and debug topics reach the recorder
     finally:
@@ -117,6 +122,31 @@ def test_stopped_recorder_leaves_a_complete_bag(nodes, domain_id, tmp_path, sign
     wrenches = [ns_from_time(m.header.stamp) for _, m in read_with_rosbags(bag)["/wrench"]]
     assert wrenches[:steps] == [k * STEP_NS for k in range(steps)]
     assert wrenches[steps:] in ([], [(steps - 1) * STEP_NS + 1])  # the watchdog's zero
+
+
+def test_a_recorder_paused_mid_run_loses_nothing(nodes, domain_id, tmp_path):
+    """A recorder descheduled for 0.6 s while the lockstep plant runs on: the writers' history
+    (1000 samples, docs/nodes.md) holds what it has not acknowledged, so every step reaches the
+    bag. With a writer depth of 10 the same test lost samples (2026-12-15); a 1.5 s pause
+    overflows the recorder's own depth of 1000 (``qos_depth``) and loses them there."""
+    bag = tmp_path / "paused"
+    odom_seen = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL)})
+
+    def pause_the_recorder() -> None:
+        wait_until(lambda: len(odom_seen.messages["odom"]) >= 1000, 60, "1 s of odometry")
+        recorder = nodes.procs["recorder"]
+        recorder.send_signal(signal.SIGSTOP)
+        time.sleep(0.6)
+        recorder.send_signal(signal.SIGCONT)
+        assert len(odom_seen.messages["odom"]) < 4000, "the run ended before the pause"
+
+    try:
+        record_lockstep_run(nodes, domain_id, bag, 4.0, "-p", "topics:=[odom, wrench]",
+                            reference_subscribers=1, during_run=pause_the_recorder)
+    finally:
+        odom_seen.close()
+    assert stop_with(nodes, "recorder", signal.SIGINT) == 0, nodes.log("recorder")
+    assert odom_stamps(bag) == [k * STEP_NS for k in range(4000)]
 
 
 def test_killed_recorder_is_recovered(nodes, domain_id, tmp_path):

@@ -51,7 +51,7 @@ from mass_control.messages.diagnostics import OK as LEVEL_OK
 from mass_control.reference.horizon import ReferenceHorizon
 from mass_control.ros.node_main import run_node
 from mass_control.ros.parameters import ParameterSpec, declare_parameters, scenario_parameter
-from mass_control.ros.qos import CONTROL_QOS, REFERENCE_QOS, control_qos
+from mass_control.ros.qos import CONTROL_PUBLISHER_QOS, CONTROL_QOS, REFERENCE_QOS, control_qos
 from mass_control.ros.wait_loop import spin_hot_subscription, take_raw
 from mass_control.scenario import Scenario, load_scenario
 from mass_sim.timing import NANOSECONDS
@@ -160,7 +160,7 @@ class ControllerNode(LifecycleNode):
                   "k2": ("controller/gains/k2", Vector3Stamped)}
         if self.core.law.tde_estimate is not None:
             topics["tde"] = ("controller/tde_estimate", Vector3Stamped)
-        self._outputs = {key: self.create_lifecycle_publisher(kind, topic, CONTROL_QOS)
+        self._outputs = {key: self.create_lifecycle_publisher(kind, topic, CONTROL_PUBLISHER_QOS)
                             for key, (topic, kind) in topics.items()}
         self._diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.odometry_subscription = self.create_subscription(

@@ -21,7 +21,7 @@ from rclpy.node import Node
 from mass_control.messages.diagnostics import OK, WARN, diagnostic_array
 from mass_control.ros.node_main import run_node, spin_plain
 from mass_control.ros.parameters import ParameterSpec, declare_parameters
-from mass_control.ros.qos import CONTROL_QOS
+from mass_control.ros.qos import CONTROL_PUBLISHER_QOS, CONTROL_QOS
 from mass_sim.frames import (
     FRD_FROM_FLU,
     NED_FROM_ENU,
@@ -56,8 +56,9 @@ class FrameAdapterNode(Node):
         self.params = declare_parameters(self, ADAPTER_PARAMETERS)
         self.counters = {"odometry": 0, "wrenches": 0, "wrong_frame_odometry": 0,
                          "wrong_frame_wrenches": 0}
-        self.odom_publisher = self.create_publisher(Odometry, "odom", CONTROL_QOS)
-        self.wrench_publisher = self.create_publisher(WrenchStamped, "wrench_flu", CONTROL_QOS)
+        self.odom_publisher = self.create_publisher(Odometry, "odom", CONTROL_PUBLISHER_QOS)
+        self.wrench_publisher = self.create_publisher(WrenchStamped, "wrench_flu",
+                                                      CONTROL_PUBLISHER_QOS)
         self.diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_subscription(Odometry, "odom_enu", self.on_odometry, CONTROL_QOS)
         self.create_subscription(WrenchStamped, "wrench", self.on_wrench, CONTROL_QOS)

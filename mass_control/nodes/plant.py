@@ -66,7 +66,7 @@ from mass_control.ros.parameters import (
     scenario_overrides,
     scenario_parameter,
 )
-from mass_control.ros.qos import CLOCK_QOS, CONTROL_QOS
+from mass_control.ros.qos import CLOCK_QOS, CONTROL_PUBLISHER_QOS, CONTROL_QOS
 from mass_control.ros.wait_loop import SubscriptionWaiter, take_raw
 from mass_control.scenario import load_scenario
 from mass_sim.command_hold import CommandHold
@@ -174,21 +174,19 @@ class PlantNode(Node):
         self.applied_tau = (0.0, 0.0, 0.0)  # the body wrench held over the last step
         self.answered_tau: tuple | None = None  # the wrench answering the last sample, if held
         self._last_sample_ns: int | None = None  # the stamp of the last published odometry
+        stream = CONTROL_PUBLISHER_QOS
         self.applied_publisher = self.create_publisher(WrenchStamped, "plant/applied_wrench",
-                                                       CONTROL_QOS)
-        self.odom_publisher = self.create_publisher(Odometry, "odom", CONTROL_QOS)
+                                                       stream)
+        self.odom_publisher = self.create_publisher(Odometry, "odom", stream)
         self.truth_publisher = (None if self.sensor is None else
-                                self.create_publisher(Odometry, "plant/ground_truth",
-                                                      CONTROL_QOS))
+                                self.create_publisher(Odometry, "plant/ground_truth", stream))
         self.environment_publishers = (None if self.plant.environment is None else {
-            "wrench": self.create_publisher(WrenchStamped, "environment/wrench", CONTROL_QOS),
-            "wind": self.create_publisher(Vector3Stamped, "environment/wind", CONTROL_QOS),
-            "current": self.create_publisher(Vector3Stamped, "environment/current",
-                                             CONTROL_QOS),
-            "wave": self.create_publisher(PointStamped, "environment/wave_elevation",
-                                          CONTROL_QOS)})
+            "wrench": self.create_publisher(WrenchStamped, "environment/wrench", stream),
+            "wind": self.create_publisher(Vector3Stamped, "environment/wind", stream),
+            "current": self.create_publisher(Vector3Stamped, "environment/current", stream),
+            "wave": self.create_publisher(PointStamped, "environment/wave_elevation", stream)})
         self.disturbance_publisher = self.create_publisher(WrenchStamped, "plant/disturbance",
-                                                           CONTROL_QOS)
+                                                           stream)
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.clock_publisher = (self.create_publisher(Clock, "/clock", CLOCK_QOS)
                                 if self.params["mode"] == "lockstep" else None)

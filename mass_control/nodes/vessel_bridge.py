@@ -40,7 +40,7 @@ from mass_control.messages.cdr import OdometryEncoder, decode_wrench
 from mass_control.messages.diagnostics import ERROR, OK, diagnostic_array
 from mass_control.ros.node_main import run_node
 from mass_control.ros.parameters import ParameterSpec, declare_parameters
-from mass_control.ros.qos import CONTROL_QOS
+from mass_control.ros.qos import CONTROL_PUBLISHER_QOS, CONTROL_QOS
 from mass_control.ros.wait_loop import spin_hot_subscription
 from mass_sim.timing import NANOSECONDS
 from mass_sim.validation import ConfigurationError
@@ -98,7 +98,7 @@ class VesselBridgeNode(Node):
                          "link_losses": 0}
         self.link_up = False
         self._odometry = OdometryEncoder(p["frame_id"], p["child_frame_id"])
-        self.odom_publisher = self.create_publisher(Odometry, "odom", CONTROL_QOS)
+        self.odom_publisher = self.create_publisher(Odometry, "odom", CONTROL_PUBLISHER_QOS)
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.wrench_subscription = self.create_subscription(
             WrenchStamped, "wrench", self.on_wrench, CONTROL_QOS, raw=True)

@@ -1,8 +1,14 @@
 """QoS profiles of the contract (docs/ros-interfaces.md, docs/nodes.md).
 
-- control (``odom``, ``wrench``, debug topics): reliable, keep last 10, volatile. Reliable
-  because a recorder must not lose samples and lockstep must not lose a wrench; depth 10
-  absorbs a scheduling hiccup at 1 kHz without growing latency.
+- control (``odom``, ``wrench``, debug topics): reliable, volatile. Reliable because a
+  recorder must not lose samples and lockstep must not lose a wrench. A reader keeps the last
+  10 (a scheduling hiccup at 1 kHz is absorbed without growing the controller's latency); a
+  writer keeps the last 1000 (one second at 1 kHz): once its history is full, a reliable
+  keep-last writer (Fast DDS) waits at most its max_blocking_time (100 ms) for the slowest
+  reader's acknowledgement, then drops the sample. With 10, a test recorder on a loaded CI
+  machine lost 34 of 10,000 lockstep samples (2026-12-15), and a recorder paused for 0.6 s
+  lost samples (test_recorder.py); with 1000 that pause loses nothing. The writer's depth
+  costs memory, never latency: the readers' depth sets what a late reader catches up on.
 - reference: reliable, keep last 1, transient local: a controller that starts (or is
   activated) late still gets the current horizon at once.
 - clock: reliable, keep last 1 (rclpy's own /clock subscription is best effort, which
@@ -22,6 +28,7 @@ def control_qos(depth: int) -> QoSProfile:
 
 
 CONTROL_QOS = control_qos(10)
+CONTROL_PUBLISHER_QOS = control_qos(1000)
 REFERENCE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                            reliability=ReliabilityPolicy.RELIABLE,
                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
