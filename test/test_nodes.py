@@ -58,6 +58,8 @@ def test_lockstep_run_equals_the_offline_simulation(nodes, domain_id, law):
     ("plant", ["-p", "rate_hz:=0.0"], "rate_hz"),
     ("plant", ["-p", "rate_hz:=-5.0"], "rate_hz"),
     ("plant", ["-p", "mode:=fast"], "mode"),
+    ("plant", ["-p", "answer_grace:=-0.001"], "answer_grace"),
+    ("controller", ["-p", "law:=cst", "-p", "realtime_priority:=-1"], "realtime_priority"),
     ("plant", ["-p", "initial_eta:=[1.0, 2.0]"], "initial_eta"),
     ("reference", ["-p", "point_spacing:=0.0"], "point_spacing"),
 ])

@@ -41,17 +41,18 @@ from mass_control.laws import LAW_NAMES
 from mass_control.messages.cdr import (
     StampedEncoder,
     decode_odometry,
+    decode_trajectory,
     decode_wrench,
     encode_vector3,
     encode_wrench,
 )
-from mass_control.messages.convert import reference_points
 from mass_control.messages.diagnostics import ERROR, WARN, diagnostic_array
 from mass_control.messages.diagnostics import OK as LEVEL_OK
 from mass_control.reference.horizon import ReferenceHorizon
 from mass_control.ros.node_main import run_node
 from mass_control.ros.parameters import ParameterSpec, declare_parameters, scenario_parameter
 from mass_control.ros.qos import CONTROL_PUBLISHER_QOS, CONTROL_QOS, REFERENCE_QOS, control_qos
+from mass_control.ros.scheduling import priority_parameter, request_fifo
 from mass_control.ros.wait_loop import spin_hot_subscription, take_raw
 from mass_control.scenario import Scenario, load_scenario
 from mass_sim.timing import NANOSECONDS
@@ -78,6 +79,7 @@ def common_parameters(limits: CommandLimits) -> list[ParameterSpec]:
                       "clock; sim time under use_sim_time): fault, zero wrench; also the "
                       "stamp gap that restarts the law",
                       strictly_positive=True),
+        priority_parameter("wall-clock runs (use_sim_time false), once active"),
         ParameterSpec("odom_queue_depth", 10, "odometry subscription depth (keep last); raise "
                       "it when replaying faster than the controller keeps up", kind="int",
                       minimum=1),
@@ -167,7 +169,7 @@ class ControllerNode(LifecycleNode):
             Odometry, "odom", self.on_odometry, control_qos(self.params["odom_queue_depth"]),
             raw=True)
         self._inputs = [self.odometry_subscription, self.create_subscription(
-            MultiDOFJointTrajectory, "reference", self.on_reference, REFERENCE_QOS)]
+            MultiDOFJointTrajectory, "reference", self.on_reference, REFERENCE_QOS, raw=True)]
         if self.params["applied_wrench_topic"]:
             self.applied_subscription = self.create_subscription(
                 WrenchStamped, self.params["applied_wrench_topic"], self.on_applied,
@@ -177,8 +179,11 @@ class ControllerNode(LifecycleNode):
         return TransitionCallbackReturn.SUCCESS
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
-        """Start from a clean law state at the next odometry."""
+        """Start from a clean law state at the next odometry; realtime priority on the wall
+        clock (the plant's answer must arrive within its step)."""
         self.core.restart()
+        if not self._sim_time:
+            request_fifo(self.params["realtime_priority"], self.get_logger())
         return super().on_activate(state)
 
     def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
@@ -199,13 +204,15 @@ class ControllerNode(LifecycleNode):
 
     # --- data --------------------------------------------------------------------------
 
-    def on_reference(self, message: MultiDOFJointTrajectory) -> None:
-        """Keep the newest horizon."""
-        if message.header.frame_id != self.params["frame_id"]:
-            self.counters["wrong_frame_reference"] += 1
-            return
+    def on_reference(self, data: bytes) -> None:
+        """Keep the newest horizon (``data``: the serialized MultiDOFJointTrajectory, decoded
+        by messages.cdr: rclpy's 0.9 ms for a 3 s horizon delayed the next answer)."""
         try:
-            self.core.horizon = ReferenceHorizon(reference_points(message))
+            frame_id, points = decode_trajectory(data)
+            if frame_id != self.params["frame_id"]:
+                self.counters["wrong_frame_reference"] += 1
+                return
+            self.core.horizon = ReferenceHorizon(points)
         except ValueError:
             self.counters["bad_reference"] += 1
 

@@ -38,7 +38,6 @@ All physics is in :class:`mass_sim.plant.Plant`; this file only wires it to topi
 from __future__ import annotations
 
 import json
-import os
 import sys
 import time
 
@@ -67,6 +66,7 @@ from mass_control.ros.parameters import (
     scenario_parameter,
 )
 from mass_control.ros.qos import CLOCK_QOS, CONTROL_PUBLISHER_QOS, CONTROL_QOS
+from mass_control.ros.scheduling import priority_parameter, request_fifo
 from mass_control.ros.wait_loop import SubscriptionWaiter, take_raw
 from mass_control.scenario import load_scenario
 from mass_sim.command_hold import CommandHold
@@ -106,6 +106,10 @@ def plant_parameters(default_rate_hz: float, initial_state: tuple[float, ...] = 
         ParameterSpec("lockstep_timeout", 1.0, "lockstep: wall time [s] to wait for the wrench "
                       "of a step before counting a fault and holding the last command",
                       strictly_positive=True),
+        ParameterSpec("answer_grace", 0.0005, "realtime: wait up to this long [s] past a tick "
+                      "for the answer to the last sample before integrating with the held "
+                      "command; the next odometry is then published as late (stamped on time)",
+                      minimum=0.0),
         ParameterSpec("startup_timeout", 60.0, "lockstep: wall time [s] to wait for the first "
                       "wrench (discovery, activation) before giving up", strictly_positive=True),
         ParameterSpec("wait_for_subscribers", 0, "before the first step, wait until this many "
@@ -118,9 +122,7 @@ def plant_parameters(default_rate_hz: float, initial_state: tuple[float, ...] = 
                       kind="str"),
         ParameterSpec("child_frame_id", "base_link_frd", "body frame of the odometry twist",
                       kind="str"),
-        ParameterSpec("realtime_priority", 50, "realtime: SCHED_FIFO priority to request "
-                      "(0: do not ask; refused quietly without the privilege)", kind="int",
-                      minimum=0),
+        priority_parameter("realtime"),
     ]
 
 
@@ -296,7 +298,8 @@ class PlantNode(Node):
         self.counters["steps"] += 1
 
     def wait_for_wrench(self, stamp_ns: int, timeout_s: float) -> bool:
-        """Lockstep: block until the wrench stamped ``stamp_ns`` is held, or time out."""
+        """Block until the wrench stamped ``stamp_ns`` is held, or ``timeout_s`` passed
+        (lockstep's wait; realtime's ``answer_grace``)."""
         deadline = time.monotonic() + timeout_s
         while self.hold.stamp_ns != stamp_ns:
             remaining = deadline - time.monotonic()
@@ -393,14 +396,16 @@ class PlantNode(Node):
                 self.executor_for_services.spin_once(timeout_sec=0.05)
 
     def run_realtime(self) -> int:
-        """Absolute-deadline loop: sleep to tick k, take wrenches, integrate, publish."""
+        """Absolute-deadline loop: sleep to tick k, take wrenches (waiting up to
+        ``answer_grace`` for the answer to sample k-1), integrate, publish."""
         self._wait_for_subscribers(time.monotonic() + self.params["startup_timeout"])
-        self._request_realtime_priority()
+        request_fifo(self.params["realtime_priority"], self.get_logger())
         start_ns = self._realtime_start_ns()
         if start_ns is None:
             return 1
         steps = self.last_step()
         report_every = max(1, round(1.0 / self.dt_s))
+        grace_s = self.params["answer_grace"]
         started = time.monotonic_ns()
         step = 0
         while running(self) and (steps is None or step < steps):
@@ -414,6 +419,8 @@ class PlantNode(Node):
             elif lateness > self.dt_ns // 10:
                 self.counters["late"] += 1
             self.take_wrenches(stamp_ns)
+            if self.published and self.hold.stamp_ns != stamp_ns and grace_s > 0.0:
+                self.wait_for_wrench(stamp_ns, grace_s)
             self.integrate(step, stamp_ns)
             step += 1
             if step % report_every == 0:
@@ -438,16 +445,6 @@ class PlantNode(Node):
         while running(self) and time.monotonic() < wake:  # a Ctrl-C does not wait for it
             time.sleep(max(0.0, min(POLL_PERIOD_S, wake - time.monotonic())))
         return start_ns
-
-    def _request_realtime_priority(self) -> None:
-        priority = self.params["realtime_priority"]
-        if priority <= 0:
-            return
-        try:
-            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-        except (AttributeError, OSError) as error:
-            self.get_logger().info(f"SCHED_FIFO {priority} not granted ({error}); running "
-                                   "with the default scheduler")
 
     def status_values(self) -> dict:
         """The counters, the command hold, t = 0 of the run and its divergence, if any."""
