@@ -7,24 +7,36 @@ and by what rclpy deserializes from them, not byte for byte.
 import math
 
 import pytest
-from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
+from builtin_interfaces.msg import Duration, Time
+from geometry_msgs.msg import (
+    PoseStamped,
+    Quaternion,
+    Transform,
+    Twist,
+    Vector3,
+    Vector3Stamped,
+    WrenchStamped,
+)
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from nav_msgs.msg import Odometry, Path
 from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
+from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 from mass_control.messages.cdr import (
     OdometryEncoder,
     PathEncoder,
     StampedEncoder,
     decode_odometry,
+    decode_trajectory,
     decode_vector3,
     decode_wrench,
     encode_clock,
     encode_vector3,
     encode_wrench,
 )
-from mass_control.messages.convert import time_from_ns
+from mass_control.messages.convert import reference_points, time_from_ns
 from mass_sim.kinematics import Vec3, yaw_to_quaternion
 from mass_sim.measurement import OdometrySample
 
@@ -159,3 +171,65 @@ def test_decode_vector3_reads_what_rclpy_serializes():
                                                           (1.25, -2.5, 0.125))
     with pytest.raises(ValueError):
         decode_vector3(serialize_message(message)[:-8])
+
+
+finite = st.floats(-1e6, 1e6, allow_nan=False)
+vector3 = st.tuples(finite, finite, finite)
+names = st.text(st.characters(exclude_characters="\x00", exclude_categories=("Cs",)),
+                max_size=12)  # UTF-8 C strings
+
+
+@st.composite
+def trajectories(draw) -> MultiDOFJointTrajectory:
+    """MultiDOFJointTrajectory messages as any publisher may fill them: several joints (the
+    first is read), several points, names of any length, stamps of any size."""
+    message = MultiDOFJointTrajectory()
+    message.header.frame_id = draw(names)
+    message.header.stamp = time_from_ns(draw(st.integers(0, 2**40)))
+    message.joint_names = draw(st.lists(names, max_size=3))
+    joints = draw(st.integers(1, 3))
+    for _ in range(draw(st.integers(0, 5))):
+        point = MultiDOFJointTrajectoryPoint()
+        for _ in range(joints):
+            x, y, z = draw(vector3)
+            yaw = draw(st.floats(-3.0, 3.0))
+            qx, qy, qz, qw = yaw_to_quaternion(yaw)
+            point.transforms.append(Transform(translation=Vector3(x=x, y=y, z=z),
+                                              rotation=Quaternion(x=qx, y=qy, z=qz, w=qw)))
+            for twists in (point.velocities, point.accelerations):
+                linear, angular = draw(vector3), draw(vector3)
+                twists.append(Twist(linear=Vector3(x=linear[0], y=linear[1], z=linear[2]),
+                                    angular=Vector3(x=angular[0], y=angular[1],
+                                                    z=angular[2])))
+        point.time_from_start = Duration(sec=draw(st.integers(0, 10**6)),
+                                         nanosec=draw(st.integers(0, 999_999_999)))
+        message.points.append(point)
+    return message
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(trajectories())
+def test_decode_trajectory_reads_what_rclpy_serializes(message):
+    data = serialize_message(message)
+    frame_id, points = decode_trajectory(data)
+    assert frame_id == message.header.frame_id
+    assert points == reference_points(deserialize_message(data, MultiDOFJointTrajectory))
+
+
+@settings(max_examples=50, deadline=None, derandomize=True)
+@given(trajectories(), st.data())
+def test_a_cut_trajectory_is_a_value_error(message, data):
+    serialized = serialize_message(message)
+    cut = data.draw(st.integers(0, len(serialized) - 1))
+    with pytest.raises(ValueError):  # the message's last field ends at its last byte
+        decode_trajectory(serialized[:cut])
+
+
+def test_a_point_without_velocity_is_a_value_error():
+    message = MultiDOFJointTrajectory()
+    point = MultiDOFJointTrajectoryPoint(transforms=[Transform()], accelerations=[Twist()])
+    message.points.append(point)
+    with pytest.raises(ValueError, match="point 0 lacks"):
+        decode_trajectory(serialize_message(message))
+    with pytest.raises(ValueError, match="point 0 lacks"):
+        reference_points(message)

@@ -3,8 +3,10 @@
 rclpy's generic (de)serialization costs about 70 us per Odometry and 30 us per small stamped
 message here (rclpy performance notes); these fixed layouts take a few microseconds with
 :mod:`struct`. They cover exactly nav_msgs/Odometry, geometry_msgs/WrenchStamped and
-Vector3Stamped (both ways), rosgraph_msgs/Clock, and nav_msgs/Path (encode; the viewer's
-tracks, thousands of poses); the tests check them against what rclpy serializes and
+Vector3Stamped (both ways), rosgraph_msgs/Clock, nav_msgs/Path (encode; the viewer's
+tracks, thousands of poses) and trajectory_msgs/MultiDOFJointTrajectory (decode: rclpy took
+0.9 ms for a 31-point horizon, which at 10 Hz made the 1 kHz controller miss answers);
+the tests check them against what rclpy serializes and
 deserializes. Used with raw subscriptions and ``publish(bytes)``.
 """
 
@@ -12,7 +14,8 @@ from __future__ import annotations
 
 import struct
 
-from mass_sim.kinematics import Vec3, yaw_to_quaternion
+from mass_control.reference.horizon import ReferencePoint
+from mass_sim.kinematics import Vec3, quaternion_to_yaw, yaw_to_quaternion
 from mass_sim.measurement import OdometrySample
 from mass_sim.timing import NANOSECONDS
 
@@ -23,6 +26,7 @@ _LENGTH = struct.Struct("<I")
 _POSE = struct.Struct("<7d")
 _TWIST = struct.Struct("<6d")
 _VECTOR = struct.Struct("<3d")
+_TRANSFORM = struct.Struct("<7d")  # translation x, y, z; rotation x, y, z, w
 _COVARIANCE_BYTES = 36 * 8
 
 
@@ -148,6 +152,54 @@ def decode_vector3(data: bytes) -> tuple[int, str, Vec3]:
     except struct.error as error:
         raise ValueError(f"truncated Vector3Stamped: {error}") from None
     return stamp_ns, frame_id, vector
+
+
+def _sequence_length(body: memoryview, offset: int) -> tuple[int, int]:
+    """(element count, offset after it) of a CDR sequence, checked against the bytes left."""
+    offset = _align(offset, 4)
+    (count,) = _LENGTH.unpack_from(body, offset)
+    if count > len(body):  # every element takes at least a byte
+        raise ValueError("malformed CDR sequence length")
+    return count, offset + 4
+
+
+def decode_trajectory(data: bytes) -> tuple[str, list[ReferencePoint]]:
+    """(frame_id, points of the first joint) of a serialized MultiDOFJointTrajectory, as
+    ``convert.reference_points`` reads the message: stamps = header stamp + time_from_start.
+
+    Raises ValueError for anything that is not a little-endian CDR MultiDOFJointTrajectory,
+    or a point without transform, velocity and acceleration.
+    """
+    try:
+        body, start_ns, frame_id, offset = _header(data)
+        names, offset = _sequence_length(body, offset)
+        for _ in range(names):
+            _, offset = _read_string(body, offset)
+        count, offset = _sequence_length(body, offset)
+        points = []
+        for index in range(count):
+            first = []
+            for layout in (_TRANSFORM, _TWIST, _TWIST):
+                entries, offset = _sequence_length(body, offset)
+                if entries == 0:
+                    raise ValueError(f"reference point {index} lacks transform, velocity or "
+                                     "acceleration")
+                offset = _align(offset, 8)
+                first.append(layout.unpack_from(body, offset))
+                offset += entries * layout.size
+            seconds, nanoseconds = _STAMP.unpack_from(body, offset)
+            offset += _STAMP.size
+            (x, y, _, qx, qy, qz, qw), velocity, acceleration = first
+            points.append(ReferencePoint(
+                start_ns + seconds * NANOSECONDS + nanoseconds,
+                (x, y, quaternion_to_yaw((qx, qy, qz, qw))),
+                (velocity[0], velocity[1], velocity[5]),
+                (acceleration[0], acceleration[1], acceleration[5])))
+    except struct.error as error:
+        raise ValueError(f"truncated MultiDOFJointTrajectory: {error}") from None
+    if offset > len(body):
+        raise ValueError("truncated MultiDOFJointTrajectory")
+    return frame_id, points
 
 
 def _padding(offset: int, size: int) -> bytes:

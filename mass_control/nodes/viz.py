@@ -28,7 +28,6 @@ from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry, Path
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.serialization import deserialize_message
 from rclpy.subscription import Subscription
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import MarkerArray
@@ -36,11 +35,11 @@ from visualization_msgs.msg import MarkerArray
 from mass_control.messages.cdr import (
     StampedEncoder,
     decode_odometry,
+    decode_trajectory,
     decode_vector3,
     decode_wrench,
     encode_vector3,
 )
-from mass_control.messages.convert import reference_points
 from mass_control.messages.viz import (
     Arrow,
     DecimatedPath,
@@ -143,7 +142,7 @@ class VizNode(Node):
             self.pose = (stamp_ns, pose)
             self.paths_changed |= self.track.offer(stamp_ns, pose)
         if (data := self.newest("reference_topic")) is not None:
-            points = reference_points(deserialize_message(data, MultiDOFJointTrajectory))
+            _, points = decode_trajectory(data)
             for point in points:
                 self.paths_changed |= self.reference.offer(point.stamp_ns, point.position)
             self.horizon = ReferenceHorizon(points) if points else None
