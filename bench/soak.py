@@ -5,10 +5,11 @@
 Runs ``python -m mass_control.sil --mode realtime`` for one law as a child in a session of
 its own, samples every ``--period`` s the resident memory (VmRSS) of each node process of
 that session, then reads the plant's summary (samples published, late and missed ticks,
-faults), the controller's last ``/diagnostics`` and the bag. Prints one JSON object and
-writes ``<out>/soak_memory.png``: per process the RSS over time and the slope of a line
-fitted over the run after its first minute, in MB per 10 minutes (the issue's goal: at most
-1 MB per 10 min, no odometry lost from the bag, no fault). Ctrl-C stops the run, keeps
+faults), the controller's last ``/diagnostics`` and the bag (odometry kept; the same-step
+closure as the recorder saw it: each wrench logged before the next sample). Prints one JSON
+object and writes ``<out>/soak_memory.png``: per process the RSS over time and the slope of a
+line fitted over the run after its first minute, in MB per 10 minutes (the issue's goal: at
+most 1 MB per 10 min, no odometry lost from the bag, no fault). Ctrl-C stops the run, keeps
 what it measured.
 """
 
@@ -27,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from mass_control.bag.reader import BagReader
+from mass_control.messages.convert import ns_from_time
 
 WARM_UP_S = 60.0
 
@@ -76,19 +78,28 @@ def _plant_summary(log: Path) -> dict:
     return {}
 
 
-def _bag_counts(bag: Path) -> tuple[int, dict[str, str]]:
-    """(odometry messages, the controller's last diagnostics values) of the bag."""
-    odometry, values = 0, {}
+def _from_bag(bag: Path) -> tuple[int, float | None, dict[str, str]]:
+    """(odometry messages, same-step closure as the recorder saw it, the controller's last
+    diagnostics values) of the bag. The recorder's closure is the share of samples whose
+    wrench it logged before the next sample: an outside view of the plant's own count."""
+    odometry: dict[int, int] = {}  # stamp -> log time [ns]
+    wrenches: dict[int, int] = {}
+    values: dict[str, str] = {}
     with BagReader(bag) as reader:
-        topics = [reader.find_topic("odom").name, reader.find_topic("diagnostics").name]
-        for item in reader.messages(topics):
-            if item.topic == topics[0]:
-                odometry += 1
+        odom, wrench, diagnostics = (reader.find_topic(name).name
+                                     for name in ("odom", "wrench", "diagnostics"))
+        for item in reader.messages([odom, wrench, diagnostics]):
+            if item.topic == diagnostics:
+                for status in item.message.status:
+                    if "controller" in status.name:
+                        values = {pair.key: pair.value for pair in status.values}
                 continue
-            for status in item.message.status:
-                if "controller" in status.name:
-                    values = {pair.key: pair.value for pair in status.values}
-    return odometry, values
+            stamps = odometry if item.topic == odom else wrenches
+            stamps.setdefault(ns_from_time(item.message.header.stamp), item.log_time_ns)
+    order = sorted(odometry)
+    closed = [wrenches.get(stamp, next_log) < next_log
+              for stamp, next_log in zip(order, (odometry[later] for later in order[1:]))]
+    return len(odometry), (sum(closed) / len(closed) if closed else None), values
 
 
 def main() -> int:
@@ -122,8 +133,8 @@ def main() -> int:
     document_text, _ = run.communicate(timeout=120)
     plant = _plant_summary(out / "logs" / args.law / "plant.log") \
         if (out / "logs" / args.law / "plant.log").is_file() else {}
-    odometry_in_bag, controller = _bag_counts(out / args.law) \
-        if (out / args.law).is_dir() else (0, {})
+    odometry_in_bag, recorder_closure, controller = _from_bag(out / args.law) \
+        if (out / args.law).is_dir() else (0, None, {})
     published = plant.get("samples", 0) + plant.get("sensor_lost", 0)
     report = {
         "duration_s": args.duration, "law": args.law, "sil_exit": run.returncode,
@@ -135,6 +146,7 @@ def main() -> int:
         "plant_late_ticks": plant.get("late"), "plant_missed_ticks": plant.get("missed"),
         "plant_period_error_us": plant.get("period_error_us"),
         "same_step_fraction": plant.get("same_step_fraction"),
+        "same_step_fraction_at_recorder": recorder_closure,
         "plant_faults": {key: plant.get(key) for key in ("lockstep_timeouts", "bad_messages",
                                                          "wrench_timeouts",
                                                          "non_finite_wrenches")},
