@@ -71,6 +71,16 @@ def _slope_mb_per_10_min(times: list[float], values: list[float]) -> float | Non
     return float(np.polyfit(t[keep], v[keep], 1)[0] * 600.0)
 
 
+def _steal_s() -> float | None:
+    """CPU time the hypervisor gave to others since boot [s, all cores] (/proc/stat 'steal'):
+    a stall no scheduling policy inside this machine can prevent."""
+    try:
+        fields = Path("/proc/stat").read_text().splitlines()[0].split()
+        return int(fields[8]) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return None
+
+
 def _plant_summary(log: Path) -> dict:
     for line in reversed(log.read_text(errors="replace").splitlines()):
         if "summary {" in line:
@@ -117,6 +127,7 @@ def main() -> int:
                            stderr=subprocess.DEVNULL, stdin=subprocess.DEVNULL,
                            start_new_session=True, text=True)
     samples: dict[str, tuple[list[float], list[float]]] = {}
+    steal_before = _steal_s()
     started = time.monotonic()
     try:
         while run.poll() is None:
@@ -131,6 +142,7 @@ def main() -> int:
     except KeyboardInterrupt:
         os.killpg(run.pid, signal.SIGINT)
     document_text, _ = run.communicate(timeout=120)
+    steal_after = _steal_s()
     plant = _plant_summary(out / "logs" / args.law / "plant.log") \
         if (out / "logs" / args.law / "plant.log").is_file() else {}
     odometry_in_bag, recorder_closure, controller = _from_bag(out / args.law) \
@@ -153,6 +165,8 @@ def main() -> int:
         "controller_faults": {key: value for key, value in controller.items()
                               if key.startswith("fault_")},
         "applied_corrections": controller.get("applied_corrections"),
+        "steal_s": None if steal_before is None or steal_after is None
+        else steal_after - steal_before,
         "run_document": json.loads(document_text) if document_text.strip() else None,
     }
     _figure(samples, out / "soak_memory.png", report["memory_mb_per_10_min"])

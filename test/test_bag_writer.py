@@ -10,6 +10,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tracemalloc
 from pathlib import Path
 
 import pytest
@@ -389,3 +390,33 @@ def test_recover_command_line(tmp_path):
     # Every input recover cannot use exits 2 (docs/bags.md), a directory without a bag too.
     assert empty.returncode == 2 and "nothing to recover" in empty.stderr
     assert "Traceback" not in missing.stderr + empty.stderr
+
+
+def test_many_chunks_cost_their_records_and_the_summary_indexes_each(tmp_path):
+    """A long recording closes a chunk every flush_period: the writer keeps each chunk's index
+    record (~170 bytes) instead of mcap's ChunkIndex object (~1.3 kB, 3.9 MB per 10 min in a
+    soak), and the summary still indexes every chunk, as a seeking reader uses it."""
+    chunks = 3000
+    with BagWriter(tmp_path / "long") as bag:
+        topic = bag.add_topic("/odom", "nav_msgs/msg/Odometry", [qos_profile(depth=10)])
+        data = serialize_message(odometry(0))
+        for k in range(200):  # warm-up: first allocations of every kind
+            bag.write(topic, data, k)
+            bag.flush()
+        tracemalloc.start()
+        before = tracemalloc.take_snapshot()
+        for k in range(200, chunks):
+            bag.write(topic, data, k)
+            bag.flush()
+        growth = sum(stat.size_diff for stat in
+                     tracemalloc.take_snapshot().compare_to(before, "filename"))
+        tracemalloc.stop()
+    # bytes per chunk: 505 with mcap's objects for this one-topic bag (more per topic)
+    assert growth / (chunks - 200) < 300, growth / (chunks - 200)
+    with open(tmp_path / "long" / "long_0.mcap", "rb") as stream:
+        reader = make_reader(stream)
+        summary = reader.get_summary()
+        assert len(summary.chunk_indexes) == chunks
+        assert [index.message_start_time for index in summary.chunk_indexes] == list(range(chunks))
+        assert [message.log_time for _, _, message in reader.iter_messages()] == \
+            list(range(chunks))

@@ -14,15 +14,14 @@ import zlib
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_bridge_protocol import COMMAND, STATE
 
 from mass_control.bridge.keys import link_keys, load_key_file, main, write_new_key_file
 from mass_control.bridge.protocol import (
     REASONS,
-    Command,
     DatagramError,
     Heartbeat,
     Kind,
-    State,
     datagram_bytes,
     decode,
     encode_command,
@@ -34,8 +33,6 @@ from mass_control.bridge.signing import Key, KeyRing, ReplayFilter, Signer
 from mass_control.bridge.udp_link import REJECTIONS, UdpLink
 from mass_sim.validation import ConfigurationError
 
-STATE = State(x=12.5, y=-3.25, yaw=-2.9, u=1.5, v=-0.25, r=0.0625)
-COMMAND = Command(surge=150.0, sway=-20.0, yaw=3.5)
 KEY_A = Key(7, bytes(range(32)))
 KEY_B = Key(8, bytes(range(100, 132)))
 RING = KeyRing((KEY_A,))

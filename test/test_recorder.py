@@ -125,20 +125,24 @@ def test_stopped_recorder_leaves_a_complete_bag(nodes, domain_id, tmp_path, sign
 
 
 def test_a_recorder_paused_mid_run_loses_nothing(nodes, domain_id, tmp_path):
-    """A recorder descheduled for 0.6 s while the lockstep plant runs on: the writers' history
-    (1000 samples, docs/nodes.md) holds what it has not acknowledged, so every step reaches the
-    bag. With a writer depth of 10 the same test lost samples (2026-12-15); a 1.5 s pause
-    overflows the recorder's own depth of 1000 (``qos_depth``) and loses them there."""
+    """A recorder descheduled while the lockstep plant runs on for 500 more samples: the
+    writers' history (1000 samples, docs/nodes.md) holds what it has not acknowledged, so
+    every step reaches the bag. With a writer depth of 10 the same test lost samples
+    (2026-12-15): Fast DDS then blocks each publication up to 100 ms and drops one."""
     bag = tmp_path / "paused"
     odom_seen = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL)})
+    seen = odom_seen.messages["odom"]
 
     def pause_the_recorder() -> None:
-        wait_until(lambda: len(odom_seen.messages["odom"]) >= 1000, 60, "1 s of odometry")
+        wait_until(lambda: len(seen) >= 1000, 60, "1 s of odometry")
         recorder = nodes.procs["recorder"]
         recorder.send_signal(signal.SIGSTOP)
-        time.sleep(0.6)
+        resume_at = len(seen) + 500
+        end = time.monotonic() + 5.0
+        while len(seen) < resume_at and time.monotonic() < end:
+            time.sleep(0.005)
         recorder.send_signal(signal.SIGCONT)
-        assert len(odom_seen.messages["odom"]) < 4000, "the run ended before the pause"
+        assert len(seen) < 4000, "the run ended before the pause"
 
     try:
         record_lockstep_run(nodes, domain_id, bag, 4.0, "-p", "topics:=[odom, wrench]",
@@ -146,7 +150,8 @@ def test_a_recorder_paused_mid_run_loses_nothing(nodes, domain_id, tmp_path):
     finally:
         odom_seen.close()
     assert stop_with(nodes, "recorder", signal.SIGINT) == 0, nodes.log("recorder")
-    assert odom_stamps(bag) == [k * STEP_NS for k in range(4000)]
+    # Sample 0 is published again until the controller's first answer (docs/nodes.md).
+    assert list(dict.fromkeys(odom_stamps(bag))) == [k * STEP_NS for k in range(4000)]
 
 
 def test_killed_recorder_is_recovered(nodes, domain_id, tmp_path):

@@ -35,6 +35,8 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from mcap.data_stream import RecordBuilder
+from mcap.records import ChunkIndex
 from mcap.writer import CompressionType, IndexType, Writer
 
 from mass_control.bag import msg_definitions
@@ -217,6 +219,30 @@ def write_text_atomically(path: Path, text: str) -> None:
     fsync_directory(path.parent)
 
 
+class _PackedChunkIndexes:
+    """The chunk index records of finished chunks, serialized as the summary will hold them.
+
+    mcap's writer keeps a ChunkIndex object per chunk until it writes the summary, about
+    1.3 kB each: at 5 chunks a second (``flush_period`` 0.2 s) a recorder grew by 3.9 MB per
+    10 min (``python -m bench.soak --duration 900``). Packed, a chunk costs its record's
+    size, about 170 bytes. The writer calls only ``write(builder)`` on the entries of its
+    list, which this object answers with the records in order.
+    """
+
+    def __init__(self) -> None:
+        self.records = bytearray()
+
+    def add(self, index: ChunkIndex) -> None:
+        """Append ``index``'s record."""
+        builder = RecordBuilder()
+        index.write(builder)
+        self.records += builder.end()
+
+    def write(self, builder: RecordBuilder) -> None:
+        """Write every packed record into the summary being built."""
+        builder.write(self.records)
+
+
 class BagWriter:
     """Write one rosbag2 bag directory; see the module docstring for the format.
 
@@ -259,6 +285,7 @@ class BagWriter:
                             use_statistics=True, use_summary_offsets=True, enable_crcs=True,
                             enable_data_crcs=True)
         self._mcap.start(profile=PROFILE, library=LIBRARY)
+        self._packed = _PackedChunkIndexes()
         self.closed = False
         # As rosbag2 does at open: a first ``rosbag2`` record, so that custom_data and
         # ros_distro survive a killed writer (the one written at close supersedes it).
@@ -333,8 +360,20 @@ class BagWriter:
         if self.closed:
             return
         self._mcap.flush()
+        self._pack_chunk_indexes()
         if fsync:
             os.fsync(self._stream.fileno())
+
+    def _pack_chunk_indexes(self) -> None:
+        """Replace the writer's ChunkIndex objects by their records (mcap 1.6's private list,
+        the version requirements.txt pins; with another layout nothing is packed)."""
+        indexes = getattr(self._mcap, "_Writer__chunk_indices", None)
+        if not isinstance(indexes, list):
+            return
+        first = 1 if indexes and indexes[0] is self._packed else 0
+        for index in indexes[first:]:
+            self._packed.add(index)
+        indexes[:] = [self._packed]
 
     # --- metadata ----------------------------------------------------------------------
 

@@ -66,21 +66,24 @@ class BatchShipModel:
 
     def inertia_times(self, c: np.ndarray, s: np.ndarray, a: Columns) -> Columns:
         """M(eta) @ a = J M_sym J^T a for earth-frame columns ``a``."""
-        ab_x = c * a[0] + s * a[1]
-        ab_y = -s * a[0] + c * a[1]
-        fb_x = self.m11 * ab_x
-        fb_y = self.m22 * ab_y + self.m23 * a[2]
-        fb_n = self.m23 * ab_y + self.m33 * a[2]
-        return c * fb_x - s * fb_y, s * fb_x + c * fb_y, fb_n
+        return _rotated_symmetric_times(c, s, a, self.m11, self.m22, self.m23, self.m33)
 
     def inverse_inertia_times(self, c: np.ndarray, s: np.ndarray, g: Columns) -> Columns:
         """M(eta)^-1 @ g = J M_sym^-1 J^T g: the acceleration of a net force ``g``."""
-        bx = c * g[0] + s * g[1]
-        by = -s * g[0] + c * g[1]
-        ab_x = self.inv_m11 * bx
-        ab_y = self.inv_22 * by + self.inv_23 * g[2]
-        ab_n = self.inv_23 * by + self.inv_33 * g[2]
-        return c * ab_x - s * ab_y, s * ab_x + c * ab_y, ab_n
+        return _rotated_symmetric_times(c, s, g, self.inv_m11, self.inv_22, self.inv_23,
+                                        self.inv_33)
+
+
+def _rotated_symmetric_times(c: np.ndarray, s: np.ndarray, a: Columns, d11: np.ndarray,
+                             d22: np.ndarray, d23: np.ndarray, d33: np.ndarray) -> Columns:
+    """J(psi) D J(psi)^T a for the body-frame symmetric D = [[d11, 0, 0], [0, d22, d23],
+    [0, d23, d33]] and earth-frame columns ``a`` (c, s: cos and sin of psi)."""
+    body_x = c * a[0] + s * a[1]
+    body_y = -s * a[0] + c * a[1]
+    out_x = d11 * body_x
+    out_y = d22 * body_y + d23 * a[2]
+    out_n = d23 * body_y + d33 * a[2]
+    return c * out_x - s * out_y, s * out_x + c * out_y, out_n
 
 
 def body_velocities(c: np.ndarray, s: np.ndarray, xd: np.ndarray,

@@ -72,7 +72,7 @@ from mass_control.scenario import load_scenario
 from mass_sim.command_hold import CommandHold
 from mass_sim.measurement import command_from_body_wrench, odometry_from_state
 from mass_sim.plant import SeaAtVessel
-from mass_sim.timing import NANOSECONDS, sleep_until
+from mass_sim.timing import NANOSECONDS, LatenessRecord, sleep_until
 from mass_sim.validation import ConfigurationError
 
 MODES = ("realtime", "lockstep")
@@ -165,7 +165,7 @@ class PlantNode(Node):
                          "lockstep_timeouts": 0, "bad_messages": 0, "sensor_lost": 0}
         self.published = False  # whether this step's odometry was published
         self._last_odometry: bytes | None = None
-        self.lateness_ns: list[int] = []  # realtime: wake-up after each absolute deadline
+        self.lateness = LatenessRecord()  # realtime: wake-up after each absolute deadline
         self.first_step_ns: int | None = None
         self.divergence: tuple[float, str] | None = None  # (t [s] of the run, reason)
         self._wall_started = time.monotonic()
@@ -413,7 +413,7 @@ class PlantNode(Node):
             if not self.publish_sample(step, stamp_ns):
                 break
             lateness = sleep_until(started + (step + 1) * self.dt_ns, BUSY_TAIL_NS)
-            self.lateness_ns.append(lateness)
+            self.lateness.add(lateness)
             if lateness > self.dt_ns:
                 self.counters["missed"] += 1
             elif lateness > self.dt_ns // 10:
@@ -463,12 +463,11 @@ class PlantNode(Node):
         steps = self.counters["steps"]
         summary = {**self.status_values(), "wall_s": wall_s,
                    "steps_per_wall_s": steps / wall_s if wall_s > 0 else 0.0}
-        if self.lateness_ns:
-            ordered = sorted(self.lateness_ns)
-            summary["period_error_us"] = {
-                "p50": ordered[len(ordered) // 2] / 1e3,
-                "p99": ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))] / 1e3,
-                "max": ordered[-1] / 1e3}
+        if self.lateness.count:
+            summary["period_error_us"] = {  # p50, p99 within 3.7 % (LatenessRecord)
+                "p50": self.lateness.quantile_ns(0.5) / 1e3,
+                "p99": self.lateness.quantile_ns(0.99) / 1e3,
+                "max": self.lateness.max_ns / 1e3}
         return summary
 
 
