@@ -124,25 +124,30 @@ def test_stopped_recorder_leaves_a_complete_bag(nodes, domain_id, tmp_path, sign
     assert wrenches[steps:] in ([], [(steps - 1) * STEP_NS + 1])  # the watchdog's zero
 
 
-def test_a_recorder_paused_mid_run_loses_nothing(nodes, domain_id, tmp_path):
-    """A recorder descheduled while the lockstep plant runs on for 500 more samples: the
-    writers' history (1000 samples, docs/nodes.md) holds what it has not acknowledged, so
-    every step reaches the bag. With a writer depth of 10 the same test lost samples
-    (2026-12-15): Fast DDS then blocks each publication up to 100 ms and drops one."""
+@pytest.mark.parametrize(("paused_at", "resumed_after"), [
+    (1000, 500),  # mid-run: the plant publishes 500 samples meanwhile
+    (3800, None),  # at the end: the plant publishes the last 200, then waits for the readers
+])
+def test_a_paused_recorder_loses_nothing(nodes, domain_id, tmp_path, paused_at, resumed_after):
+    """A recorder descheduled while the lockstep plant runs on: the writers' history (1000
+    samples, docs/nodes.md) holds what it has not acknowledged, and the plant waits for its
+    readers before it exits, so every step reaches the bag. With a writer depth of 10 the
+    mid-run case lost 123 of 4000 samples (Fast DDS blocks each publication up to 100 ms, then
+    drops one); without the wait at the end the last samples were lost."""
     bag = tmp_path / "paused"
     odom_seen = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL)})
     seen = odom_seen.messages["odom"]
 
     def pause_the_recorder() -> None:
-        wait_until(lambda: len(seen) >= 1000, 60, "1 s of odometry")
+        wait_until(lambda: len(seen) >= paused_at, 60, f"{paused_at} samples of odometry")
         recorder = nodes.procs["recorder"]
         recorder.send_signal(signal.SIGSTOP)
-        resume_at = len(seen) + 500
-        end = time.monotonic() + 5.0
+        resume_at = len(seen) + (resumed_after or 4000)
+        end = time.monotonic() + (5.0 if resumed_after else 1.5)
         while len(seen) < resume_at and time.monotonic() < end:
             time.sleep(0.005)
         recorder.send_signal(signal.SIGCONT)
-        assert len(seen) < 4000, "the run ended before the pause"
+        assert resumed_after is None or len(seen) < 4000, "the run ended before the pause"
 
     try:
         record_lockstep_run(nodes, domain_id, bag, 4.0, "-p", "topics:=[odom, wrench]",

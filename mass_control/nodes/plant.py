@@ -45,6 +45,7 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
@@ -80,6 +81,7 @@ MATCH_SETTLE_S = 0.5
 # Realtime: a start this late after start_time is refused: the reference node's horizon
 # begins one point spacing (0.1 s) before its clock, so later stamps would precede it.
 LATE_START_S = 0.05
+END_OF_RUN_WAIT_S = 5.0  # wall time for the readers to take the last samples of a run
 BUSY_TAIL_NS = 200_000  # realtime: poll the clock for the last 200 us before each tick
 
 
@@ -189,6 +191,10 @@ class PlantNode(Node):
             "wave": self.create_publisher(PointStamped, "environment/wave_elevation", stream)})
         self.disturbance_publisher = self.create_publisher(WrenchStamped, "plant/disturbance",
                                                            stream)
+        self.stream_publishers = [publisher for publisher in (
+            self.applied_publisher, self.odom_publisher, self.truth_publisher,
+            self.disturbance_publisher, *(self.environment_publishers or {}).values())
+            if publisher is not None]
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.clock_publisher = (self.create_publisher(Clock, "/clock", CLOCK_QOS)
                                 if self.params["mode"] == "lockstep" else None)
@@ -307,6 +313,19 @@ class PlantNode(Node):
                 return False
             self._waiter.wait([self.wrench_subscription], int(min(remaining, 0.1) * NANOSECONDS))
             self.take_wrenches(stamp_ns)
+        return True
+
+    def wait_for_readers(self, timeout_s: float) -> bool:
+        """Until every reliable reader acknowledged every sample of the 1 kHz topics, at most
+        ``timeout_s`` [s] in all; whether they all did. The writers keep the last 1000
+        samples (ros/qos.py): a plant that exits at once takes with it what a slow recorder
+        has not yet received (a test's recorder missed the last 46 of 10,000)."""
+        give_up = time.monotonic() + timeout_s
+        for publisher in self.stream_publishers:
+            remaining_ns = round((give_up - time.monotonic()) * NANOSECONDS)
+            if remaining_ns <= 0 or not publisher.wait_for_all_acked(
+                    Duration(nanoseconds=remaining_ns)):
+                return False
         return True
 
     def report(self, stamp_ns: int) -> None:
@@ -472,9 +491,13 @@ class PlantNode(Node):
 
 
 def spin_plant(node: PlantNode) -> int:
-    """Run the loop of the configured mode; log the run's summary as one JSON line."""
+    """Run the loop of the configured mode, let the readers take the last samples, log the
+    run's summary as one JSON line."""
     run = node.run_lockstep if node.params["mode"] == "lockstep" else node.run_realtime
     code = run()
+    if running(node) and not node.wait_for_readers(END_OF_RUN_WAIT_S):
+        node.get_logger().warning(f"a reader had not taken every sample {END_OF_RUN_WAIT_S} s "
+                                  "after the run; exiting anyway")
     node.get_logger().info("summary " + json.dumps(node.summary()))
     return code
 
