@@ -59,7 +59,8 @@ def reference_arguments(args: argparse.Namespace) -> list[str]:
             "-p", f"publish_rate_hz:={1.0 / (args.duration + 2.0)}"]
 
 
-REALTIME_START_MARGIN_S = 8.0  # from the controller's activation to t = 0 of a realtime run
+# Controller active -> t = 0 of a realtime run; 8 s ran out once under a full test suite.
+REALTIME_START_MARGIN_S = 15.0
 
 
 def run_law(law: str, index: int, args: argparse.Namespace) -> Path:
