@@ -184,9 +184,26 @@ def test_no_command_is_ever_non_finite(vessel):
 # --- whole processes dying ---------------------------------------------------------------
 
 
+def first_command_after(recorder: TopicRecorder, index: int, timeout: float) -> int | None:
+    """The index of the first non-zero wrench at or after ``index`` (waiting up to
+    ``timeout`` [s] for it), or None."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        wrenches = recorder.messages["wrench"]
+        for k in range(index, len(wrenches)):
+            if any(abs(v) > 0 for v in wrench_tuple(wrenches[k])):
+                return k
+        time.sleep(0.02)
+    return None
+
+
 def test_plant_killed_then_restarted(nodes, domain_id):
     """Kill -9 the plant: zero wrench within odom_timeout + one watchdog period (+ scheduling
-    margin); a new plant: the controller recovers and commands again."""
+    margin); a new plant: the controller recovers and commands again.
+
+    The starts are waited for with deadlines, not fixed sleeps: under load a plant's start
+    (imports, discovery) took more than 3 s, and a machine stall can make the controller
+    answer a burst of late samples with zero (each has passed its reference horizon)."""
     recorder = TopicRecorder(domain_id, {"wrench": (WrenchStamped, KEEP_ALL),
                                          "/diagnostics": (DiagnosticArray, KEEP_ALL)})
     try:
@@ -195,32 +212,36 @@ def test_plant_killed_then_restarted(nodes, domain_id):
                     "-p", "autostart:=true", "-p", f"odom_timeout:={ODOM_TIMEOUT_S}")
         recorder.wait_for_publishers("wrench", 1, timeout=40)
         nodes.start("plant", "plant", "--ros-args", "-p", "mode:=realtime")
-        live = recorder.wait_for("wrench", 500, timeout=40)
-        assert any(abs(v) > 0 for w in live[-10:] for v in wrench_tuple(w))
+        commanding = first_command_after(recorder, 0, timeout=40)
+        assert commanding is not None, nodes.log("controller") + nodes.log("plant")
+        recorder.wait_for("wrench", commanding + 500, timeout=40)
         nodes.procs["plant"].send_signal(signal.SIGKILL)
         killed_at = time.monotonic()
         count = len(recorder.messages["wrench"])
         deadline = killed_at + 10
-        zero_at = None
+        zero_at = zero_index = None
         while zero_at is None and time.monotonic() < deadline:
-            for wrench in recorder.messages["wrench"][count:]:
-                if wrench_tuple(wrench) == (0.0, 0.0, 0.0):
-                    zero_at = time.monotonic()
+            for k in range(count, len(recorder.messages["wrench"])):
+                if wrench_tuple(recorder.messages["wrench"][k]) == (0.0, 0.0, 0.0):
+                    zero_at, zero_index = time.monotonic(), k
                     break
             time.sleep(0.002)
         nodes.stop("plant")
+        assert zero_at is not None, "the controller never zeroed its command"
         nodes.start("plant2", "plant", "--ros-args", "-p", "mode:=realtime")
-        time.sleep(3.0)
-        recovered = recorder.messages["wrench"][-50:]
+        recovered = first_command_after(recorder, zero_index, timeout=40)
+        deadline = time.monotonic() + 10
+        while (statuses(recorder, CONTROLLER)[-1].message != "active"
+               and time.monotonic() < deadline):
+            time.sleep(0.05)
     finally:
         recorder.close()
-    assert zero_at is not None, "the controller never zeroed its command"
     print(f"plant killed: zero wrench after {zero_at - killed_at:.3f} s")  # docs/reliability
     assert zero_at - killed_at < ODOM_TIMEOUT_S + 0.02 + 0.15
-    assert any(abs(v) > 0 for w in recovered for v in wrench_tuple(w))
+    assert recovered is not None, nodes.log("controller") + nodes.log("plant2")
     seen = statuses(recorder, CONTROLLER)
     assert any("odometry_timeout" in s.message for s in seen)
-    assert seen[-1].message == "active"
+    assert seen[-1].message == "active", [s.message for s in seen[-5:]]
 
 
 def test_controller_killed_plant_applies_zero(nodes, domain_id):
