@@ -79,6 +79,7 @@ reproduce: setup
 bench: setup
 	cd $(ROOT) && $(PY) -m bench.closed_loop_step
 	cd $(ROOT) && $(PY) -m bench.sea_loop_cost
+	cd $(ROOT) && $(PY) -m bench.sampled_loads
 	cd $(ROOT) && $(PY) -m bench.environment_loads
 	cd $(ROOT) && $(PY) -m bench.sensor_step
 

@@ -5,10 +5,11 @@
 ``simulate_law`` of the ``paper`` scenario (logging, divergence checks, everything), calm
 with perfect sensors, then sea state 4 with one more part switched on per row: the current
 alone (``environment.loads: []``), the first-order waves, the slow drift, the wind, and then
-the ``gnss`` and the ``rtk`` sensor model. CPU time of the process per step, the minimum
-over the repeats, the rows run in turn in every repeat (so all meet the same load from other
-work); the building of the plant (tables, heading grid) is outside the timing. The last
-column is the excess over calm against the 10 us budget of issue 10.
+the ``gnss`` and the ``rtk`` sensor model; one more row evaluates the whole sea's wave part
+at every step (``load_interval_s: 0``) instead of on its 5 ms grid. CPU time of the process
+per step, the minimum over the repeats, the rows run in turn in every repeat (so all meet
+the same load from other work); the building of the plant (tables, heading grid) is outside
+the timing. The last column is the excess over calm against the 10 us budget of issue 10.
 """
 
 from __future__ import annotations
@@ -24,23 +25,27 @@ from mass_control.offline.closed_loop import run_closed_loop
 from mass_control.scenario import Scenario, load_scenario
 
 BUDGET_US = 10.0
+SEA = ["waves", "drift", "wind"]
 ROWS = [
     ("calm, perfect sensors", {}, None),
     ("sea 4: current only", {"sea_state": 4}, []),
     ("+ first-order waves", {"sea_state": 4}, ["waves"]),
     ("+ slow drift", {"sea_state": 4}, ["waves", "drift"]),
-    ("+ wind (the whole sea)", {"sea_state": 4}, ["waves", "drift", "wind"]),
-    ("+ gnss sensors", {"sea_state": 4, "sensors": "gnss"}, ["waves", "drift", "wind"]),
-    ("the whole sea + rtk sensors", {"sea_state": 4, "sensors": "rtk"},
-     ["waves", "drift", "wind"]),
+    ("+ wind (the whole sea)", {"sea_state": 4}, SEA),
+    ("+ gnss sensors", {"sea_state": 4, "sensors": "gnss"}, SEA),
+    ("the whole sea + rtk sensors", {"sea_state": 4, "sensors": "rtk"}, SEA),
+    ("the whole sea, wave part at every step", {"sea_state": 4}, SEA, 0.0),
 ]
 
 
-def _scenario(overrides: dict, loads: list[str] | None) -> Scenario:
+def _scenario(overrides: dict, loads: list[str] | None,
+              interval_s: float | None = None) -> Scenario:
     scenario = load_scenario("paper", overrides)
     if loads is None:
         return scenario
     environment = dataclasses.replace(scenario.plant.environment, loads=tuple(loads))
+    if interval_s is not None:
+        environment = dataclasses.replace(environment, load_interval_s=interval_s)
     return dataclasses.replace(scenario, plant=dataclasses.replace(scenario.plant,
                                                                    environment=environment))
 
@@ -62,7 +67,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--law", default="ast_tde")
     args = parser.parse_args()
-    scenarios = [(name, _scenario(overrides, loads)) for name, overrides, loads in ROWS]
+    scenarios = [(row[0], _scenario(*row[1:])) for row in ROWS]
     best = [math.inf] * len(scenarios)
     for _ in range(args.repeats):
         for index, (_, scenario) in enumerate(scenarios):

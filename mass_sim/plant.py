@@ -5,7 +5,7 @@ Input: U_c = (F_x, F_y, tau_psi) in the earth frame [N, N, N m] (Eq. 2). In a se
 inputs are held over each step, like the command: the ocean current (earth-frame velocity
 of the water [m/s]), which enters the damping through the relative velocity, never as a
 force (:meth:`ShipModel.nominal_forces`), and the environmental load on the hull U_env
-(waves, drift, wind: :class:`HullLoads`, earth frame [N, N, N m]), added to U_d.
+(waves, drift, wind: :class:`SampledLoads`, earth frame [N, N, N m]), added to U_d.
 
 A step is :meth:`prepare_step` (the held current and load of the step, from the state at
 its start) then :meth:`advance` (RK4 with them held; the current's process steps once);
@@ -20,10 +20,10 @@ from dataclasses import dataclass
 
 from mass_sim.disturbance import Disturbance
 from mass_sim.environment.directions import going_to
-from mass_sim.environment.loads.hull_loads import HullLoads
+from mass_sim.environment.loads.sampled_loads import SampledLoads
 from mass_sim.environment.realization import Environment
 from mass_sim.integrator import State, rk4_step
-from mass_sim.kinematics import Vec3, body_from_earth
+from mass_sim.kinematics import Vec3
 from mass_sim.model import ShipModel
 
 ZERO: Vec3 = (0.0, 0.0, 0.0)
@@ -53,7 +53,7 @@ class Plant:
 
     def __init__(self, model: ShipModel, disturbance: Disturbance,
                  environment: Environment | None = None,
-                 loads: HullLoads | None = None) -> None:
+                 loads: SampledLoads | None = None) -> None:
         self.model = model
         self.disturbance = disturbance
         self.environment = environment
@@ -85,10 +85,10 @@ class Plant:
     def prepare_step(self, t_s: float, state: State, dt_s: float) -> Vec3:
         """Hold the current and U_env for the step from ``t_s``; return U_env (earth).
 
-        U_env is evaluated once per step, at the step's midpoint t + h/2 with the pose
-        predicted there by h/2 eta_dot and the body velocities over ground at the start:
-        the midpoint rule for the load's impulse over the step, relative error
-        (omega_e h)^2 / 24 (docs/environment.md, "Once per step").
+        U_env is the ``loads``' value for the step (:class:`SampledLoads`: interpolated
+        from its time grid, or evaluated at the step's midpoint t + h/2 with the pose
+        predicted there by h/2 eta_dot), held over the four RK4 stages (docs/environment.md,
+        "Once per step" and "Sampled, not per step").
         """
         environment = self.environment
         if environment is None:
@@ -97,11 +97,7 @@ class Plant:
         self.current_earth = (north, east, 0.0)
         if self.loads is None:
             return ZERO
-        half = 0.5 * dt_s
-        x, y, psi, x_dot, y_dot, psi_dot = state
-        u, v, _ = body_from_earth(psi, (x_dot, y_dot, psi_dot))
-        self.load_earth = self.loads.force_earth(t_s + half, x + half * x_dot, y + half * y_dot,
-                                                 psi + half * psi_dot, u, v)
+        self.load_earth = self.loads.for_step(t_s, state, dt_s)
         return self.load_earth
 
     def sea_at_vessel(self, t_s: float, state: State) -> SeaAtVessel | None:

@@ -15,6 +15,7 @@ from typing import Any
 from mass_sim.config_files import config_file, load_yaml_mapping
 from mass_sim.disturbance import disturbance_from_mapping
 from mass_sim.environment.loads.hull_description import HullDescription
+from mass_sim.environment.loads.sampled_loads import SampledLoads
 from mass_sim.environment.settings import EnvironmentSettings
 from mass_sim.integrator import State
 from mass_sim.model import CORIOLIS_FORMS, ShipModel
@@ -57,8 +58,10 @@ class PlantScenario:
         are not scaled by the mismatch: they come from its shape, not its model)."""
         true_vessel = self.vessel.scaled(self.inertia_factor, self.damping_factor)
         environment = self.environment.build(self.vessel.scale, self.dt_s)
-        loads = None if environment is None else self.hull.loads(environment,
-                                                                 self.environment.loads)
+        hull_loads = None if environment is None else self.hull.loads(environment,
+                                                                      self.environment.loads)
+        loads = None if hull_loads is None else SampledLoads(hull_loads,
+                                                             self.environment.load_interval_s)
         return Plant(ShipModel(true_vessel, self.coriolis),
                      disturbance_from_mapping(self.disturbance, true_vessel), environment, loads)
 

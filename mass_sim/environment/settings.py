@@ -6,12 +6,15 @@
       gamma: 1.0              # JONSWAP peak enhancement (1: Pierson-Moskowitz)
       direction_from_rad: 0.0 # where waves and wind come from (NED); the current flows downwind
       loads: [waves, drift, wind]  # the loads on the hull to apply (default: all three)
+      load_interval_s: 0.01   # their time grid (interpolated between); 0: at every step
 
 The Froude scale is the vessel's (``scale`` in its config file), so the sea is the vessel's
 sea. An absent section, or ``sea_state: null``, is calm: no environment is built and the
 plant is exactly the one without this section. ``loads`` chooses among the first-order wave
 force, the slow drift and the wind load (the current always acts, through the damping);
 what the vessel's file does not describe (windage, wave tables) is not applied either.
+``load_interval_s`` is the grid on which those loads are evaluated and interpolated
+(:mod:`.loads.sampled_loads`; 0 evaluates them at every plant step's midpoint).
 """
 
 from __future__ import annotations
@@ -21,11 +24,12 @@ from dataclasses import dataclass
 from typing import Any
 
 from mass_sim.environment.loads.hull_description import LOAD_KINDS
+from mass_sim.environment.loads.sampled_loads import DEFAULT_INTERVAL_S
 from mass_sim.environment.realization import Environment, build_environment
 from mass_sim.environment.sea_state import LEVELS
 from mass_sim.validation import ConfigurationError, finite_float, require_keys
 
-KEYS = ("sea_state", "seed", "gamma", "direction_from_rad", "loads")
+KEYS = ("sea_state", "seed", "gamma", "direction_from_rad", "loads", "load_interval_s")
 
 
 @dataclass(frozen=True)
@@ -37,6 +41,7 @@ class EnvironmentSettings:
     gamma: float = 1.0
     direction_from_rad: float = 0.0
     loads: tuple[str, ...] = LOAD_KINDS
+    load_interval_s: float = DEFAULT_INTERVAL_S
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, Any],
@@ -58,7 +63,9 @@ class EnvironmentSettings:
         if not isinstance(loads, list | tuple) or any(kind not in LOAD_KINDS for kind in loads):
             raise ConfigurationError(f"parameter '{where}.loads' must be a list of "
                                      f"{list(LOAD_KINDS)}, got {loads!r}")
-        return cls(level, seed, gamma, direction, tuple(dict.fromkeys(loads)))
+        interval = finite_float(mapping.get("load_interval_s", DEFAULT_INTERVAL_S),
+                                f"{where}.load_interval_s", minimum=0.0)
+        return cls(level, seed, gamma, direction, tuple(dict.fromkeys(loads)), interval)
 
     @property
     def is_calm(self) -> bool:

@@ -71,7 +71,7 @@ def _newman_signs(per_node: int) -> np.ndarray:
     return signs.reshape(6, 2 * per_node)
 
 
-def _total_earth(psi_rad: float, wave: Vec3, drift: Vec3, wind: Vec3) -> Vec3:
+def total_earth(psi_rad: float, wave: Vec3, drift: Vec3, wind: Vec3) -> Vec3:
     """J(psi) (tau_1 + tau_2 + tau_wind): the body-frame parts summed, in the earth frame."""
     return earth_from_body(psi_rad, (wave[0] + drift[0] + wind[0], wave[1] + drift[1] + wind[1],
                                      wave[2] + drift[2] + wind[2]))
@@ -140,8 +140,12 @@ class HullLoads:
         """The loads in the waves and wind of ``environment`` (its run's scale)."""
         return cls(environment.waves, environment.wind, force_rao, drift, windage, heading_nodes)
 
-    def _parts(self, t_s: float, x_m: float, y_m: float, psi_rad: float, u_mps: float,
-               v_mps: float) -> tuple[Vec3, Vec3, Vec3, float, float]:
+    def waves_at(self, t_s: float, x_m: float, y_m: float,
+                 psi_rad: float) -> tuple[Vec3, Vec3, float, float]:
+        """The parts that depend on time and pose only: tau_1, tau_2 (body, FRD) [N, N, N m],
+        the wave elevation zeta [m] at the body origin and the wind speed [m/s] at the
+        reference height (mean + gust), at time ``t_s`` [s], body origin (``x_m``, ``y_m``)
+        [m, NED] and heading ``psi_rad``."""
         point = self._point
         point[0] = t_s
         point[1] = x_m
@@ -165,12 +169,16 @@ class HullLoads:
             np.multiply(sums, sums, out=sums)
             dx0, dy0, dn0, dx1, dy1, dn1 = (self._newman_signs @ sums).tolist()
             drift = (v * dx0 + w * dx1, v * dy0 + w * dy1, v * dn0 + w * dn1)
-        wind_speed = self._wind_mean_mps + gust
-        wind = ZERO
-        if self._windage is not None:
-            wind = wind_force_body(u_mps, v_mps, psi_rad, wind_speed, self._wind_to_rad,
-                                   self._windage)
-        return wave, drift, wind, zeta, wind_speed
+        return wave, drift, zeta, self._wind_mean_mps + gust
+
+    def wind_at(self, u_mps: float, v_mps: float, psi_rad: float, wind_speed_mps: float) -> Vec3:
+        """tau_wind (body, FRD) [N, N, N m] of the wind speed ``wind_speed_mps`` [m/s] (over
+        ground) on a hull at heading ``psi_rad`` moving at ``u_mps``, ``v_mps`` [m/s]
+        (zero without windage)."""
+        if self._windage is None:
+            return ZERO
+        return wind_force_body(u_mps, v_mps, psi_rad, wind_speed_mps, self._wind_to_rad,
+                               self._windage)
 
     def force_earth(self, t_s: float, x_m: float, y_m: float, psi_rad: float, u_mps: float,
                     v_mps: float) -> Vec3:
@@ -179,12 +187,14 @@ class HullLoads:
         At time ``t_s`` [s], body origin (``x_m``, ``y_m``) [m, NED], heading ``psi_rad`` and
         body velocities over ground ``u_mps``, ``v_mps`` [m/s]: the plant's U_d.
         """
-        wave, drift, wind, _, _ = self._parts(t_s, x_m, y_m, psi_rad, u_mps, v_mps)
-        return _total_earth(psi_rad, wave, drift, wind)
+        wave, drift, _, wind_speed = self.waves_at(t_s, x_m, y_m, psi_rad)
+        return total_earth(psi_rad, wave, drift, self.wind_at(u_mps, v_mps, psi_rad,
+                                                               wind_speed))
 
     def sample(self, t_s: float, x_m: float, y_m: float, psi_rad: float, u_mps: float,
                v_mps: float) -> LoadSample:
         """The same evaluation as :meth:`force_earth`, with its parts, for logging."""
-        wave, drift, wind, zeta, wind_speed = self._parts(t_s, x_m, y_m, psi_rad, u_mps, v_mps)
-        return LoadSample(wave, drift, wind, _total_earth(psi_rad, wave, drift, wind), zeta,
+        wave, drift, zeta, wind_speed = self.waves_at(t_s, x_m, y_m, psi_rad)
+        wind = self.wind_at(u_mps, v_mps, psi_rad, wind_speed)
+        return LoadSample(wave, drift, wind, total_earth(psi_rad, wave, drift, wind), zeta,
                           wind_speed)
