@@ -13,8 +13,6 @@ Stamps are only ever compared with stamps, never with the controller's clock.
 
 from __future__ import annotations
 
-from dataclasses import fields
-
 from mass_sim.measurement import OdometrySample
 from mass_sim.timing import NANOSECONDS
 
@@ -45,8 +43,8 @@ class OdometryGuard:
             return self.refuse("wrong_frame", f"frames ({frame_id!r}, {child_frame_id!r}), "
                                f"expected ({self.frame_id!r}, {self.child_frame_id!r})")
         if not sample.is_finite():
-            bad = [f.name for f in fields(sample)
-                   if getattr(sample, f.name) - getattr(sample, f.name) != 0.0]
+            bad = [name for name, value in zip(sample._fields, sample, strict=True)
+                   if value - value != 0.0]
             return self.refuse("non_finite", f"non-finite {', '.join(bad)}")
         last = self._last_stamp_ns
         if last is not None and stamp_ns <= last:
