@@ -28,6 +28,7 @@ from mass_control.analysis.tables import comparison_table
 from mass_control.bag.reader import BagError
 from mass_control.evaluate import evaluate_to_report
 from mass_control.laws import LAW_NAMES
+from mass_control.ros.dds_profile import with_realtime_profile
 from mass_control.ros.processes import NodeGroup, port_unavailable
 from mass_control.ros.progress import progress_bar, show
 from mass_control.ros.run_monitor import SilMonitor
@@ -70,6 +71,8 @@ def run_law(law: str, index: int, args: argparse.Namespace) -> Path:
     group = NodeGroup(domain_id, args.out / "logs" / law)
     monitor = SilMonitor(domain_id)
     lockstep = args.mode == "lockstep"
+    if not lockstep:
+        group.env = with_realtime_profile(group.env)
     clock = ["-p", f"use_sim_time:={'true' if lockstep else 'false'}"]
     progress = progress_bar(args.duration, f"{law:<8}", "s", log_interval_s=10.0)
     try:

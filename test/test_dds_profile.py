@@ -1,12 +1,11 @@
-"""The package's Fast DDS profile: a valid XML file that sets the reliable writers'
-heartbeat to 100 ms, named for Fast DDS unless the user named a profile already."""
+"""The package's Fast DDS profile for realtime runs: a valid XML file that sets the reliable
+writers' heartbeat to 100 ms, named in a child environment unless one is named already."""
 
 import xml.etree.ElementTree as ElementTree
 
 import pytest
 
-from mass_control.ros import dds_profile
-from mass_control.ros.dds_profile import PROFILE_VARIABLES, package_profile, use_package_profile
+from mass_control.ros.dds_profile import PROFILE_VARIABLES, package_profile, with_realtime_profile
 
 NAMESPACE = {"dds": "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"}
 
@@ -21,22 +20,13 @@ def test_the_profile_is_the_default_writer_profile_with_a_100_ms_heartbeat():
     assert seconds + nanoseconds * 1e-9 == pytest.approx(0.1)
 
 
-def test_both_fast_dds_variables_are_set_when_none_is(monkeypatch):
-    for name in PROFILE_VARIABLES:
-        monkeypatch.delenv(name, raising=False)
-    chosen = use_package_profile()
-    assert chosen == package_profile() and chosen.is_file()
-    for name in PROFILE_VARIABLES:
-        assert dds_profile.os.environ[name] == str(chosen)
+def test_both_fast_dds_variables_name_it_when_none_is_set():
+    environment = with_realtime_profile({"ROS_DOMAIN_ID": "7"})
+    assert environment["ROS_DOMAIN_ID"] == "7"
+    assert [environment[name] for name in PROFILE_VARIABLES] == [str(package_profile())] * 2
 
 
 @pytest.mark.parametrize("variable", PROFILE_VARIABLES)
-def test_a_profile_the_user_named_is_kept(monkeypatch, tmp_path, variable):
-    for name in PROFILE_VARIABLES:
-        monkeypatch.delenv(name, raising=False)
-    mine = tmp_path / "mine.xml"
-    monkeypatch.setenv(variable, str(mine))
-    assert use_package_profile() is None
-    assert dds_profile.os.environ[variable] == str(mine)
-    assert all(name == variable or name not in dds_profile.os.environ
-               for name in PROFILE_VARIABLES)
+def test_a_profile_the_user_named_is_kept(variable):
+    mine = {variable: "/home/user/my_profile.xml"}
+    assert with_realtime_profile(mine) == mine

@@ -139,7 +139,11 @@ def test_a_paused_recorder_loses_nothing(nodes, domain_id, tmp_path, paused_at, 
     seen = odom_seen.messages["odom"]
 
     def pause_the_recorder() -> None:
-        wait_until(lambda: len(seen) >= paused_at, 60, f"{paused_at} samples of odometry")
+        try:
+            wait_until(lambda: len(seen) >= paused_at, 60, f"{paused_at} samples of odometry")
+        except AssertionError as error:
+            raise AssertionError(f"{error} (seen {len(seen)}); plant:\n{nodes.log('plant')}\n"
+                                 f"controller:\n{nodes.log('controller')}") from None
         recorder = nodes.procs["recorder"]
         recorder.send_signal(signal.SIGSTOP)
         resume_at = len(seen) + (resumed_after or 4000)

@@ -49,7 +49,6 @@ from mass_control.bag.reader import (
     normalize_topic,
 )
 from mass_control.messages.classes import UnknownMessageTypeError, message_class
-from mass_control.ros.dds_profile import use_package_profile
 from mass_control.ros.processes import NodeGroup, port_unavailable
 from mass_control.ros.progress import progress_bar, show
 from mass_sim.interrupt import interruptible
@@ -379,7 +378,6 @@ def run(args: argparse.Namespace) -> int:
             installed_class(plan.msgtype)
         # main's handlers (KeyboardInterrupt, mass_sim.interrupt): nothing here spins an
         # executor.
-        use_package_profile()
         rclpy.init(args=["--ros-args"], signal_handler_options=SignalHandlerOptions.NO)
         player = viewers = None
         try:

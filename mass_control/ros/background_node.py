@@ -12,14 +12,11 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
-from mass_control.ros.dds_profile import use_package_profile
-
 
 class BackgroundNode:
     """``self.node`` on ``domain_id``; no signal handlers (the owning program keeps its own)."""
 
     def __init__(self, name: str, domain_id: int) -> None:
-        use_package_profile()
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id,
                    signal_handler_options=SignalHandlerOptions.NO)

@@ -1,21 +1,25 @@
-"""The package's Fast DDS profile, loaded by every mass_control process before rclpy starts.
+"""The package's Fast DDS profile for realtime runs: the environment that names it.
 
 Fast DDS reads the XML file named by ``FASTRTPS_DEFAULT_PROFILES_FILE`` (Fast DDS 2.x, the
-version of Jazzy) or ``FASTDDS_DEFAULT_PROFILES_FILE`` (3.x) when the process creates its
-first participant. Unless the user named one, :func:`use_package_profile` names
-``config/dds/fastdds_profile.xml`` in both (reliable writers' heartbeat every 100 ms; why:
-that file). Other RMW implementations ignore them.
+version of Jazzy) or ``FASTDDS_DEFAULT_PROFILES_FILE`` (3.x) when a process creates its
+first participant. ``config/dds/fastdds_profile.xml`` sets the reliable writers' heartbeat to
+100 ms (why: that file). ``sil --mode realtime`` starts its processes with
+:func:`with_realtime_profile`; started by hand, a realtime plant and controller need the
+variable exported (docs/nodes.md). Lockstep runs keep Fast DDS's defaults: with a 100 ms
+heartbeat, a reader that matched late under load missed the first seconds of a lockstep run
+(docs/decisions.md). A profile the user already named is kept. Other RMW implementations
+ignore the variables.
 """
 
 from __future__ import annotations
 
-import os
+from collections.abc import Mapping
 from pathlib import Path
 
 from mass_sim.config_files import config_directory
 from mass_sim.validation import ConfigurationError
 
-PROFILE_VARIABLES = ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE")
+PROFILE_VARIABLES = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE")
 PROFILE_NAME = "fastdds_profile.xml"
 
 
@@ -28,13 +32,11 @@ def package_profile() -> Path | None:
     return path if path.is_file() else None
 
 
-def use_package_profile() -> Path | None:
-    """Point Fast DDS at the package's profile unless a profile is already named; returns
-    the profile in effect that this function chose (None: the user's, or none found)."""
-    if any(os.environ.get(name) for name in PROFILE_VARIABLES):
-        return None
+def with_realtime_profile(environment: Mapping[str, str]) -> dict[str, str]:
+    """``environment`` naming the package's profile in both variables, unless it names a
+    profile already (then unchanged)."""
+    result = dict(environment)
     path = package_profile()
-    if path is not None:
-        for name in PROFILE_VARIABLES:
-            os.environ[name] = str(path)
-    return path
+    if path is not None and not any(result.get(name) for name in PROFILE_VARIABLES):
+        result.update(dict.fromkeys(PROFILE_VARIABLES, str(path)))
+    return result

@@ -1,9 +1,9 @@
 """Start-up and shutdown shared by every node executable.
 
-``run_node(build, spin)`` installs the stop handlers first, names the package's Fast DDS
-profile (:mod:`.dds_profile`), initialises rclpy with the process arguments (so
-``--ros-args`` reaches the node), builds the node, turns a ConfigurationError into one clear
-line on stderr and exit code 2, spins, and exits 0 on Ctrl-C or SIGTERM.
+``run_node(build, spin)`` installs the stop handlers first, initialises rclpy with the
+process arguments (so ``--ros-args`` reaches the node), builds the node, turns a
+ConfigurationError into one clear line on stderr and exit code 2, spins, and exits 0 on
+Ctrl-C or SIGTERM.
 
 The first SIGINT or SIGTERM only asks the node to stop (:func:`running` turns false; the
 loops poll it at least every 0.1 s); repeats are ignored (``mass_sim.interrupt``). rclpy's
@@ -24,7 +24,6 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
-from mass_control.ros.dds_profile import use_package_profile
 from mass_sim.interrupt import on_first_signal
 from mass_sim.validation import ConfigurationError
 
@@ -53,7 +52,6 @@ def run_node(executable: str, build: Callable[[], Node],
     """Run one node process; returns the exit code. The stop handlers stay installed until
     the process exits (a signal after teardown must not interrupt the interpreter's exit)."""
     on_first_signal(lambda signum: _stop_requested.set())
-    use_package_profile()
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     try:
