@@ -23,6 +23,7 @@ import numpy as np
 
 from mass_control.offline.closed_loop import run_closed_loop
 from mass_control.scenario import Scenario, load_scenario
+from mass_sim.environment.loads.hull_loads import HullLoads
 from mass_sim.environment.loads.sampled_loads import SampledLoads
 from mass_sim.kinematics import Vec3
 
@@ -57,10 +58,10 @@ def _scenario(sea_state: int, seed: int, interval_s: float) -> Scenario:
                                                                    environment=environment))
 
 
-def _us_per_step(scenario: Scenario, interval_s: float, states: list, dt_s: float) -> float:
+def _us_per_step(hull_loads: HullLoads, interval_s: float, states: list, dt_s: float) -> float:
     best = float("inf")
     for _ in range(5):
-        loads = SampledLoads(scenario.plant.build_plant().loads.loads, interval_s)
+        loads = SampledLoads(hull_loads, interval_s)
         started = time.process_time()
         for step, state in enumerate(states):
             loads.for_step(step * dt_s, state, dt_s)
@@ -100,7 +101,7 @@ def main() -> None:
             rms, largest = _relative(applied, unsampled)
             settled, _ = _relative(applied[SETTLED_STEPS:], unsampled[SETTLED_STEPS:])
             states = compared.states[:2000]
-            costs = [_us_per_step(scenario, interval, states, scenario.plant.dt_s)
+            costs = [_us_per_step(compared.sampled.loads, interval, states, scenario.plant.dt_s)
                      for interval in (args.interval, 0.0)]
             per_step = compared.sampled.evaluations / len(applied)
 

@@ -13,6 +13,7 @@ import re
 import numpy as np
 import pytest
 
+from bench.sampled_loads import ComparedLoads
 from mass_control.offline.closed_loop import run_closed_loop
 from mass_control.scenario import load_scenario
 from mass_sim.environment.loads.hull_loads import HullLoads
@@ -104,19 +105,6 @@ def test_head_seas_at_constant_speed_stay_within_the_lagrange_remainder(sea_stat
     assert np.all(bound[:2] < 0.01 * np.abs(loads).max(axis=0)[:2])  # not a vacuous bound
 
 
-class ComparedLoads:
-    """The plant's sampled loads, with the load evaluated at every step recorded beside."""
-
-    def __init__(self, sampled: SampledLoads) -> None:
-        self.sampled, self.exact = sampled, SampledLoads(sampled.loads, 0.0)
-        self.pairs = []
-
-    def for_step(self, t_s, state, dt_s):
-        load = self.sampled.for_step(t_s, state, dt_s)
-        self.pairs.append((load, self.exact.for_step(t_s, state, dt_s)))
-        return load
-
-
 @pytest.mark.parametrize("sea_state", [1, 6])
 @pytest.mark.parametrize("law", ["cst", "ast_tde"])
 def test_in_closed_loop_the_sampled_load_is_the_per_step_load_within_3e_4(sea_state, law):
@@ -130,7 +118,7 @@ def test_in_closed_loop_the_sampled_load_is_the_per_step_load_within_3e_4(sea_st
     run_closed_loop(plant, scenario.make_law(law), scenario.trajectory,
                     scenario.plant.initial_state, 8.0, DT_S, scenario.limits,
                     scenario.command_limits)
-    applied, every_step = (np.array(side) for side in zip(*compared.pairs, strict=True))
+    applied, every_step = np.array(compared.applied), np.array(compared.unsampled)
     difference = applied - every_step
     rms = np.sqrt((difference**2).mean(axis=0)) / np.sqrt((every_step**2).mean(axis=0))
     largest = np.abs(difference).max(axis=0) / np.abs(every_step).max(axis=0)

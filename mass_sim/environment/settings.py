@@ -6,7 +6,7 @@
       gamma: 1.0              # JONSWAP peak enhancement (1: Pierson-Moskowitz)
       direction_from_rad: 0.0 # where waves and wind come from (NED); the current flows downwind
       loads: [waves, drift, wind]  # the loads on the hull to apply (default: all three)
-      load_interval_s: 0.01   # their time grid (interpolated between); 0: at every step
+      load_interval_s: 0.005  # their time grid (interpolated between); 0: at every step
 
 The Froude scale is the vessel's (``scale`` in its config file), so the sea is the vessel's
 sea. An absent section, or ``sea_state: null``, is calm: no environment is built and the
