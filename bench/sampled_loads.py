@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import time
 from collections.abc import Sequence
 
@@ -83,6 +84,11 @@ def main() -> None:
     parser.add_argument("--interval", type=float, default=0.005)
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
+    if not args.duration > SETTLED_STEPS * 0.001:
+        parser.error(f"--duration must be more than {SETTLED_STEPS * 0.001:g} s (the RMS after "
+                     f"5 s needs steps after 5 s), got {args.duration:g}")
+    if not args.interval > 0.0 or math.isinf(args.interval):
+        parser.error(f"--interval must be a finite number > 0 [s], got {args.interval:g}")
     print(f"interval {args.interval * 1e3:g} ms, {args.duration:g} s, seed {args.seed}; "
           "relative to the load's RMS / largest value, per dof (x, y, psi)")
     print("| sea state | law | RMS, whole run | largest, whole run | RMS after 5 s | "
