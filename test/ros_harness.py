@@ -12,9 +12,11 @@ import os
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+from rclpy.serialization import deserialize_message
 
 from mass_control.analysis.series import RunSeries
 from mass_control.messages.convert import ns_from_time, odometry_sample, wrench_vector
@@ -138,15 +140,45 @@ class NodeProcesses:
             self.stop(label)
 
 
+class ReceivedMessages(Sequence):
+    """Messages kept as the serialized bytes that arrived, decoded when first read.
+
+    Decoding in the subscription's callback cost the test process so much that, on a loaded
+    CI machine, its reader fell more than the writers' 1000 samples behind a lockstep plant
+    and lost 26 odometry samples (2026-12-15); taking bytes keeps it up."""
+
+    def __init__(self, kind: type) -> None:
+        self.kind = kind
+        self.raw: list[bytes] = []
+        self._decoded: list = []
+
+    def __len__(self) -> int:
+        return len(self.raw)
+
+    def __getitem__(self, index: int | slice):  # as a list: a message or a list of them
+        wanted = range(len(self.raw))[index]
+        last = max(wanted) if isinstance(wanted, range) and len(wanted) else wanted
+        if isinstance(last, int):
+            for data in self.raw[len(self._decoded):last + 1]:
+                self._decoded.append(deserialize_message(data, self.kind))
+        return self._decoded[index] if isinstance(index, slice) else self._decoded[wanted]
+
+    def __eq__(self, other: object) -> bool:
+        return list(self) == other
+
+    __hash__ = None
+
+
 class TopicRecorder(BackgroundNode):
     """An in-process rclpy node (own context and domain) keeping every message it receives."""
 
     def __init__(self, domain_id: int, topics: dict[str, tuple[type, object]]) -> None:
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
         super().__init__("test_recorder", domain_id)
-        self.messages: dict[str, list] = {topic: [] for topic in topics}
+        self.messages = {topic: ReceivedMessages(kind) for topic, (kind, _) in topics.items()}
         for topic, (kind, qos) in topics.items():
-            self.node.create_subscription(kind, topic, self.messages[topic].append, qos)
+            self.node.create_subscription(kind, topic, self.messages[topic].raw.append, qos,
+                                          raw=True)
         self.start()
 
     def wait_for(self, topic: str, count: int, timeout: float) -> list:

@@ -66,8 +66,10 @@ def odom_stamps(bag: Path) -> list[int]:
 
 def record_lockstep_run(nodes, domain_id: int, bag: Path, duration_s: float,
                         *recorder_args: str, reference_subscribers: int = 2,
+                        odom_subscribers: int = 2,
                         during_run: Callable[[], None] | None = None) -> None:
     """Recorder first, then reference + controller (sim time), then a lockstep plant run
+    that waits for ``odom_subscribers`` (the controller, the recorder and any of the test's)
     (``during_run`` is called once the plant is started)."""
     graph = TopicRecorder(domain_id, {})
     try:
@@ -78,13 +80,14 @@ def record_lockstep_run(nodes, domain_id: int, bag: Path, duration_s: float,
                     "-p", "autostart:=true")
         # Subscribed: the only subscriber of wrench before the plant exists is the recorder;
         # reference has the controller (and the recorder when it records every topic). The
-        # plant then waits for both subscriptions on odom.
+        # plant then waits for the subscriptions on odom.
         wait_until(lambda: graph.node.count_subscribers("/wrench") >= 1
                    and graph.node.count_subscribers("/reference") >= reference_subscribers,
                    30, "the recorder's subscriptions")
         time.sleep(0.5)
         nodes.start("plant", "plant", "--ros-args", "-p", "mode:=lockstep",
-                    "-p", f"duration:={duration_s}", "-p", "wait_for_subscribers:=2")
+                    "-p", f"duration:={duration_s}",
+                    "-p", f"wait_for_subscribers:={odom_subscribers}")
         if during_run is not None:
             during_run()
         assert nodes.wait("plant", timeout=90) == 0, nodes.log("plant")
@@ -132,8 +135,10 @@ def test_a_paused_recorder_loses_nothing(nodes, domain_id, tmp_path, paused_at, 
     """A recorder descheduled while the lockstep plant runs on: the writers' history (1000
     samples, docs/nodes.md) holds what it has not acknowledged, and the plant waits for its
     readers before it exits, so every step reaches the bag. With a writer depth of 10 the
-    mid-run case lost 123 of 4000 samples (Fast DDS blocks each publication up to 100 ms, then
-    drops one); without the wait at the end the last samples were lost."""
+    mid-run case lost 123 of 4000 samples; without the wait at the end the last samples were
+    lost. The plant waits for all three odometry readers (controller, recorder, this test's):
+    waiting for two, it sometimes started before the recorder had matched, and the bag
+    lacked the first 0.4 s (2026-12-15)."""
     bag = tmp_path / "paused"
     odom_seen = TopicRecorder(domain_id, {"odom": (Odometry, KEEP_ALL)})
     seen = odom_seen.messages["odom"]
@@ -155,7 +160,8 @@ def test_a_paused_recorder_loses_nothing(nodes, domain_id, tmp_path, paused_at, 
 
     try:
         record_lockstep_run(nodes, domain_id, bag, 4.0, "-p", "topics:=[odom, wrench]",
-                            reference_subscribers=1, during_run=pause_the_recorder)
+                            reference_subscribers=1, odom_subscribers=3,
+                            during_run=pause_the_recorder)
     finally:
         odom_seen.close()
     assert stop_with(nodes, "recorder", signal.SIGINT) == 0, nodes.log("recorder")

@@ -5,10 +5,9 @@ version of Jazzy) or ``FASTDDS_DEFAULT_PROFILES_FILE`` (3.x) when a process crea
 first participant. ``config/dds/fastdds_profile.xml`` sets the reliable writers' heartbeat to
 100 ms (why: that file). ``sil --mode realtime`` starts its processes with
 :func:`with_realtime_profile`; started by hand, a realtime plant and controller need the
-variable exported (docs/nodes.md). Lockstep runs keep Fast DDS's defaults: with a 100 ms
-heartbeat, a reader that matched late under load missed the first seconds of a lockstep run
-(docs/decisions.md). A profile the user already named is kept. Other RMW implementations
-ignore the variables.
+variable exported (docs/nodes.md). Lockstep runs keep Fast DDS's defaults: they have no
+deadline for the profile to help meet (docs/decisions.md). A profile the user already named
+is kept. Other RMW implementations ignore the variables.
 """
 
 from __future__ import annotations

@@ -7,9 +7,11 @@
   keep-last writer (Fast DDS) waits at most its max_blocking_time (100 ms) for the slowest
   reader's acknowledgement, then drops the sample. With 10, a test recorder on a loaded CI
   machine lost 34 of 10,000 lockstep samples (2026-12-15), and a recorder paused while the
-  plant published 500 samples lost some (test_recorder.py); with 1000 it loses none. The
-  writer's depth costs memory, never latency: the readers' depth sets what a late reader
-  catches up on.
+  plant published 500 samples lost some (test_recorder.py); with 1000 it loses none. A
+  reader more than 1000 samples behind loses the oldest: the lockstep plant does not wait
+  for it (a recorder paused while the plant published 3000 samples did not hold it back).
+  The writer's depth costs memory, never latency: the readers' depth sets what a late
+  reader catches up on.
 - reference: reliable, keep last 1, transient local: a controller that starts (or is
   activated) late still gets the current horizon at once.
 - clock: reliable, keep last 1 (rclpy's own /clock subscription is best effort, which
