@@ -209,6 +209,29 @@ def test_core_waits_for_a_reference_then_faults_when_it_runs_out(paper):
     assert late.tau_body == (0.0, 0.0, 0.0) and late.fault.startswith("no_reference")
 
 
+@pytest.mark.parametrize("law", ("st_tde", "ast_tde"))
+def test_a_repeated_first_sample_is_answered_again_without_a_law_step(paper, law):
+    """A lockstep plant publishes sample 0 again until it is answered: each repeat gets the
+    first answer again, no fault, and the law's history is the one of a single sample 0, so
+    every later wrench is that of a run without the repeats. A sample with the same stamp
+    but other values is still a stamp that does not advance."""
+    recorded = states(paper, law, seconds=0.1)
+    once, repeated = core_for(paper, law), core_for(paper, law)
+    first = once.on_odometry(0, *FRAMES, odometry_from_state(recorded[0]), 0)
+    for repeat in range(3):
+        again = repeated.on_odometry(0, *FRAMES, odometry_from_state(recorded[0]), repeat * MS)
+        assert again == first
+    assert repeated.repeats == 2 and repeated.guard.state == OK
+    for k in range(1, 50):
+        a = once.on_odometry(k * MS, *FRAMES, odometry_from_state(recorded[k]), k * MS)
+        b = repeated.on_odometry(k * MS, *FRAMES, odometry_from_state(recorded[k]), k * MS)
+        assert a == b and a.fault is None
+    assert repeated.guard.faults["stamp_backwards"] == 0 and repeated.guard.recoveries == 0
+    moved = odometry_from_state((recorded[49][0] + 0.01, *recorded[49][1:]))
+    other = repeated.on_odometry(49 * MS, *FRAMES, moved, 50 * MS)
+    assert other.fault.startswith("stamp_backwards") and other.tau_body == (0.0, 0.0, 0.0)
+
+
 @pytest.mark.parametrize("law", ("cst", "st_tde", "ast_tde"))
 def test_a_start_3_5_rad_off_the_reference_heading_turns_the_short_way_as_offline(paper, law):
     """The yaw of odometry is only known to whole turns: at the first sample the core takes

@@ -16,6 +16,13 @@ the body wrench it held over the interval that ends at odometry stamp t_k) corre
 assumption at sample k whenever that wrench is not the one the controller sent last (a late
 answer: the plant held the older one); without a report the law keeps its own. Equal
 reports change nothing, so a lockstep run is the same to the bit.
+
+A repeat of the last answered sample (the same stamp, frames and values: a lockstep plant
+publishes its first sample again until it is answered) gets the same answer again, without
+a law step, and is counted in ``repeats``: refused as a stamp that does not advance, it put
+the controller in a fault and restarted the law at the next sample whenever the answer and
+a re-publication crossed, so a run's wrenches depended on when the controller became active
+(a replayed bag's 2999 of 3000 wrenches differed from the run's under load, 2026-12-15).
 """
 
 from __future__ import annotations
@@ -60,12 +67,15 @@ class ControllerCore:
         self._applied: OrderedDict[int, Vec3] = OrderedDict()  # odometry stamp -> tau held
         self._sent: tuple[Vec3, float] | None = None  # last law answer: tau, its yaw [rad]
         self.applied_corrections = 0  # samples whose U_{k-1} the report corrected
+        self._answered: tuple[tuple, Answer] | None = None  # the last law answer, its sample
+        self.repeats = 0  # repeats of the last answered sample, answered again
 
     def restart(self) -> None:
         """Forget the law's history (activation, recovery after a fault)."""
         self.limited.reset()
         self._heading.restart()
         self._sent = None
+        self._answered = None
 
     def on_applied(self, stamp_ns: int, tau_body: Vec3) -> None:
         """The body wrench [N, N, N m] the plant held over the interval ending at the
@@ -93,6 +103,11 @@ class ControllerCore:
 
     def _answer(self, stamp_ns: int, frame_id: str, child_frame_id: str,
                 sample: OdometrySample, now_ns: int) -> Answer | None:
+        received = (stamp_ns, frame_id, child_frame_id, sample)
+        if self._answered is not None and self._answered[0] == received \
+                and self.guard.state == OK:
+            self.repeats += 1
+            return self._answered[1]
         fault = self.guard.check(stamp_ns, frame_id, child_frame_id, sample)
         if fault is not None:
             return Answer(stamp_ns, ZERO, fault)
@@ -114,7 +129,9 @@ class ControllerCore:
         self._correct_applied(stamp_ns)
         tau = self.limited.step(stamp_ns, eta, eta_dot, desired)
         self._sent = (tau, eta[2])
-        return Answer(stamp_ns, tau)
+        answer = Answer(stamp_ns, tau)
+        self._answered = (received, answer)
+        return answer
 
     def watchdog(self, now_ns: int, clock_ns: int) -> Answer | None:
         """The zero wrench to send while odometry is timed out at ``now_ns`` (the timeout

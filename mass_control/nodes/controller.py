@@ -311,7 +311,8 @@ class ControllerNode(LifecycleNode):
                   "last_fault": guard.reason or "", "recoveries": guard.recoveries,
                   "gaps": guard.gaps, "no_reference": self.core.no_reference,
                   "saturated_samples": self.core.saturated_samples,
-                  "applied_corrections": self.core.applied_corrections, **self.counters,
+                  "applied_corrections": self.core.applied_corrections,
+                  "repeats": self.core.repeats, **self.counters,
                   **{f"fault_{kind}": count for kind, count in guard.faults.items()}}
         self._diagnostics.publish(diagnostic_array(
             self.get_clock().now().nanoseconds, "mass_control: controller", self.get_name(),
