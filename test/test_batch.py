@@ -164,7 +164,7 @@ def test_each_law_behind_its_limits_equals_the_scalar_law_sample_by_sample(law):
 
 def mixed_cases():
     """A seeded random mix: three laws, mismatch, gains, command limits, odometry rates, the
-    diverging literal preset, and cases the batch core leaves to the scalar loop."""
+    diverging literal preset, a sea, and a case the batch core leaves to the scalar loop."""
     rng = np.random.default_rng(2026)
     cases = []
     for index in range(14):
@@ -183,7 +183,7 @@ def mixed_cases():
                           damping_scale=float(rng.uniform(0.7, 1.3)),
                           odometry_rate_hz=[None, 100.0][index % 2],
                           settings=tuple(settings)))
-    cases.append(Case(14, "paper", 12.0, "st_tde", 1, sea_state=3))
+    cases.append(Case(14, "paper", 12.0, "st_tde", 1, sea_state=3))  # batched since the sea
     cases.append(Case(15, "paper", 12.0, "ast_tde", 2,
                       settings=(("scenario.sensors.preset", "gnss"),)))
     return cases
@@ -212,7 +212,8 @@ def test_a_case_outside_the_batch_core_is_named_and_refused():
     scenario = load_scenario("paper", settings={
         "control.law_overrides.st_tde.tde_filter_hz": 5.0})
     assert unsupported_reason(scenario, "st_tde") == "st_tde.tde_filter_hz > 0"
-    assert unsupported_reason(load_scenario("paper", {"sea_state": 2}), "cst") == "sea state 2"
+    gnss = load_scenario("paper", {"sensors": "gnss"})
+    assert unsupported_reason(gnss, "cst") == "sensors are not perfect"
     with pytest.raises(ConfigurationError, match=r"cannot run st_tde here: st_tde\.tde_filter"):
         run_batch([scenario], "st_tde", 1.0)
 
@@ -234,7 +235,8 @@ def test_batches_under_min_batch_and_unsupported_cases_run_in_the_scalar_loop(mo
         raise AssertionError("no batch expected")
 
     monkeypatch.setattr("mass_control.campaign.engine.run_batch", refuse)
-    cases = [Case(0, "paper", 0.5, "cst", 0), Case(1, "paper", 0.5, "ast_tde", 0, sea_state=1)]
+    cases = [Case(0, "paper", 0.5, "cst", 0),
+             Case(1, "paper", 0.5, "ast_tde", 0, settings=(("scenario.sensors.preset", "gnss"),))]
     rows = BatchEngine(min_batch=2).run_chunk(cases)
     assert [row["case_index"] for row in rows] == [0, 1]
     assert [row["bounded"] for row in rows] == [True, True]

@@ -1,14 +1,18 @@
 """The offline closed loop (:func:`mass_control.offline.closed_loop.run_closed_loop`) for N
-calm-water scenarios with perfect sensors, stepped together, each with its own law.
+scenarios with perfect sensors, in calm water or a sea, stepped together, each with its own
+law.
 
 What the scalar loop does per scenario, this does per column: RK4 at dt with the body wrench
-held between samples (U_c = J(psi) tau at each step), the law behind its limits at the
+held between samples (U_c = J(psi) tau at each step), in a sea with the step's current and
+load held too (:class:`BatchSea`: the scalar plant's ``prepare_step``, then its
+current steps after the step), the law behind its limits at the
 schedule's sample steps (the same steps for all N), the initial whole turn of the yaw, the
 metrics accumulated on the fly, and the divergence check of every sample with the scenario's
 own limits and the scalar loop's reason. A diverged scenario is frozen (its state no longer
 advances, its metrics are None); the others go on. Scenarios may differ in vessel, Coriolis
-form, mismatch, disturbance options, reference, initial state, law and its parameters,
-command and divergence limits; they share dt, duration and schedule.
+form, mismatch, disturbance options, sea state and seed, reference, initial state, law and
+its parameters, command and divergence limits; they share dt, duration, schedule and the
+load interval.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ from mass_control.batch.limits import earth_from_body
 from mass_control.batch.metrics import BatchMetrics
 from mass_control.batch.model import BatchShipModel, body_velocities
 from mass_control.batch.plant import BatchPlant
+from mass_control.batch.sea import BatchSea
 from mass_control.controller.heading import initial_turn
 from mass_control.laws.parameters import LawParameters
 from mass_control.laws.registry import law_entry
@@ -61,8 +66,8 @@ def unsupported_reason(scenario: Scenario, law: str,
                        params: LawParameters | None = None) -> str | None:
     """Why the batch core cannot run ``law`` in ``scenario`` (None: it can); ``params``:
     the law's parameters there, if already read."""
-    if not scenario.environment.is_calm:
-        return f"sea state {scenario.environment.sea_state}"
+    if not scenario.environment.is_calm and scenario.environment.load_interval_s == 0.0:
+        return "load_interval_s 0 (the waves at every step)"
     if not scenario.sensors.is_perfect:
         return "sensors are not perfect"
     return unsupported_parameters(params or law_parameters([scenario], law)[0])
@@ -110,6 +115,14 @@ def _parameters(scenarios: Sequence[Scenario], laws: Sequence[str]) -> list[LawP
     return [p for p in params if p is not None]
 
 
+def _sum(disturbance: tuple | None, load: np.ndarray | None) -> np.ndarray | None:
+    """U_d of a sample (3, N): the disturbance plus the step's load, as the scalar row."""
+    if disturbance is None:
+        return load
+    stacked = np.stack(disturbance)
+    return stacked if load is None else stacked + load
+
+
 def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration_s: float,
               schedule: SampleSchedule | None = None) -> list[BatchRun]:
     """Run ``laws`` (one per scenario, or one name for all) for n = round(duration / dt)
@@ -127,6 +140,7 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
     plant = BatchPlant(BatchShipModel(true_vessels, coriolis),
                        BatchDisturbance([sc.plant.disturbance for sc in scenarios],
                                         true_vessels))
+    sea = BatchSea.of([sc.plant for sc in scenarios])
     controller = BatchController(params, [sc.plant.vessel for sc in scenarios], coriolis,
                                  [sc.command_limits for sc in scenarios])
     references = _References(scenarios)
@@ -147,6 +161,7 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
         for step in range(steps):
             stamp_ns = step * dt_ns
             t_s = stamp_to_seconds(stamp_ns)
+            load = None if sea is None else sea.prepare_step(plant, t_s, state, dt_s, alive)
             if step in sample_steps:
                 reference = references.sample(t_s)
                 eta = state[:3].copy()
@@ -162,8 +177,7 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
                 d = plant.disturbance.force_earth(t_s, c, s,
                                                   *body_velocities(c, s, eta_dot[0], eta_dot[1]),
                                                   eta_dot[2])
-                metrics.add(t_s, alive, c, s, eta, reference[0], u,
-                            None if d is None else np.stack(d))
+                metrics.add(t_s, alive, c, s, eta, reference[0], u, _sum(d, load))
                 error = eta - reference[0]
                 inside = ((np.abs(error) <= error_limit).all(axis=0)
                           & (np.abs(eta_dot) <= speed_limit).all(axis=0)
@@ -184,6 +198,8 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
                 trig = (c, s)
             following = plant.advance(t_s, state, (u[0], u[1], u[2]), dt_s, trig)
             state = following if alive.all() else np.where(alive, following, state)
+            if sea is not None:
+                sea.after_step()
     wall_s = (time.perf_counter() - started) / n
     return [BatchRun(
         summary={"law": laws[j], "bounded": diverged_at[j] is None, "diverged_at_s": diverged_at[j],

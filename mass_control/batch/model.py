@@ -46,17 +46,25 @@ class BatchShipModel:
         self.printed = printed if printed.any() else None
 
     def nominal_forces(self, c: np.ndarray, s: np.ndarray, xd: np.ndarray, yd: np.ndarray,
-                       r: np.ndarray, u: np.ndarray, v: np.ndarray) -> Columns:
-        """N = C eta_dot + D eta_dot [N, N, N m], earth frame, in calm water; ``u``, ``v``
-        are the body velocities c xd + s yd, -s xd + c yd [m/s]."""
-        au, av, ar = np.abs(u), np.abs(v), np.abs(r)
+                       r: np.ndarray, u: np.ndarray, v: np.ndarray,
+                       current: tuple[np.ndarray, np.ndarray] | None = None) -> Columns:
+        """N = C eta_dot + D eta_dot [N, N, N m], earth frame; ``u``, ``v`` are the body
+        velocities c xd + s yd, -s xd + c yd [m/s]. ``current`` (north, east) [m/s]: the
+        damping acts on nu_r = nu - J(psi)^T v_c (Fossen 2021 sec. 10.3), as
+        :meth:`ShipModel.nominal_forces`."""
+        if current is None:
+            u_r, v_r = u, v
+        else:
+            u_r = u - (c * current[0] + s * current[1])
+            v_r = v - (-s * current[0] + c * current[1])
+        au, av, ar = np.abs(u_r), np.abs(v_r), np.abs(r)
         d11_a, d11_b, d11_c = self.d11
-        d11 = d11_a + d11_b * au + d11_c * u * u
+        d11 = d11_a + d11_b * au + d11_c * u_r * u_r
         a, b, c_r = self.d_linear
         d22, d23, d32, d33 = a + b * av + c_r * ar
-        bx = self.m11 * r * v + d11 * u
-        by = self.neg_m22 * r * u + d22 * v + d23 * r
-        bn = self.neg_m23 * r * u + d32 * v + d33 * r
+        bx = self.m11 * r * v + d11 * u_r
+        by = self.neg_m22 * r * u + d22 * v_r + d23 * r
+        bn = self.neg_m23 * r * u + d32 * v_r + d33 * r
         fx = c * bx - s * by
         fy = s * bx + c * by
         if self.printed is not None:

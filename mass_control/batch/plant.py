@@ -1,5 +1,6 @@
-"""N calm-water plants (:class:`mass_sim.plant.Plant`) stepped by one RK4 with the command
-held over the step. State (6, N): rows x, y, psi, x_dot, y_dot, psi_dot (earth, NED, SI)."""
+"""N plants (:class:`mass_sim.plant.Plant`) stepped by one RK4 with the command (and, in a
+sea, the current and the load) held over the step. State (6, N): rows x, y, psi, x_dot,
+y_dot, psi_dot (earth, NED, SI)."""
 
 from __future__ import annotations
 
@@ -10,11 +11,17 @@ from mass_control.batch.model import BatchShipModel, Columns, body_velocities
 
 
 class BatchPlant:
-    """M(eta) eta_ddot = U_c + U_d - N (Eq. 2) per column, with each scenario's true model."""
+    """M(eta) eta_ddot = U_c + U_d - N (Eq. 2) per column, with each scenario's true model.
+
+    In a sea, as :class:`mass_sim.plant.Plant`: ``current`` (north, east) [m/s] and ``load``
+    U_env (3, N) [N, N, N m, earth] are held over a step (None: calm everywhere).
+    """
 
     def __init__(self, model: BatchShipModel, disturbance: BatchDisturbance) -> None:
         self.model = model
         self.disturbance = disturbance
+        self.current: tuple[np.ndarray, np.ndarray] | None = None
+        self.load: np.ndarray | None = None
 
     def acceleration(self, t_s: float, state: np.ndarray, u_earth: Columns,
                      trig: tuple[np.ndarray, np.ndarray] | None = None) -> Columns:
@@ -26,7 +33,10 @@ class BatchPlant:
         d = self.disturbance.force_earth(t_s, c, s, u, v, r)
         force = u_earth if d is None else (u_earth[0] + d[0], u_earth[1] + d[1],
                                            u_earth[2] + d[2])
-        n = self.model.nominal_forces(c, s, xd, yd, r, u, v)
+        if self.load is not None:
+            e = self.load
+            force = (force[0] + e[0], force[1] + e[1], force[2] + e[2])
+        n = self.model.nominal_forces(c, s, xd, yd, r, u, v, self.current)
         return self.model.inverse_inertia_times(
             c, s, (force[0] - n[0], force[1] - n[1], force[2] - n[2]))
 

@@ -131,8 +131,10 @@ def _bench(args: argparse.Namespace) -> int:
     duration_s = finite_float(args.duration, "--duration", strictly_positive=True)
     rate_hz = None if args.odometry_rate is None else finite_float(
         args.odometry_rate, "--odometry-rate", strictly_positive=True)
+    if args.sea_state is not None and not 0 <= args.sea_state <= 6:
+        raise ConfigurationError(f"--sea-state must be 0..6, got {args.sea_state}")
     for line in bench(args.preset, args.law, _sizes(args.sizes), duration_s, rate_hz,
-                      args.end_to_end):
+                      args.end_to_end, args.sea_state):
         print(line, flush=True)
     return 0
 
@@ -162,7 +164,9 @@ def _parser() -> argparse.ArgumentParser:
     timing.add_argument("--sizes", default="1,64,1024,4096",
                         help="batch sizes N, comma-separated (default 1,64,1024,4096)")
     timing.add_argument("--law", default="ast_tde", choices=LAW_NAMES)
-    timing.add_argument("--preset", default="paper", help="calm scenario preset or path")
+    timing.add_argument("--preset", default="paper", help="scenario preset or path")
+    timing.add_argument("--sea-state", type=int, default=None,
+                        help="sea state 0..6, each run its own seed (default: calm)")
     timing.add_argument("--duration", type=float, default=2.0,
                         help="simulated seconds per run (default 2)")
     timing.add_argument("--odometry-rate", type=float, default=None,

@@ -1,12 +1,13 @@
 """``python -m mass_control.campaign bench``: scenario-steps per second of the batch core
 against the scalar offline loop, in the same process (docs/performance.md, "Batch core").
 
-The batch runs N copies of the scenario's calm water with the plant's inertia spread over
-0.7..1.3 (every column a different plant); the scalar figure is ``simulate_law`` of the
-scenario itself. A scenario-step is one plant step (RK4) of one scenario with its law
-sampled at the odometry rate. ``--end-to-end`` also times :class:`BatchEngine.run_chunk`
-on the same cases built from a campaign case each (loading and validating every scenario,
-building the rows).
+The batch runs N copies of the scenario with the plant's inertia spread over 0.7..1.3
+(every column a different plant) and, with ``--sea-state``, each its own seed of the sea
+(batches of at most :data:`MAX_SEA_BATCH`, as :class:`BatchEngine` runs them); the scalar
+figure is ``simulate_law`` of the scenario itself. A scenario-step is one plant step (RK4)
+of one scenario with its law sampled at the odometry rate. ``--end-to-end`` also times
+:class:`BatchEngine.run_chunk` on the same cases built from a campaign case each (loading
+and validating every scenario, building the rows).
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import numpy as np
 
 from mass_control.batch.closed_loop import run_batch
 from mass_control.campaign.design import Case
-from mass_control.campaign.engine import BatchEngine, sample_schedule
+from mass_control.campaign.engine import MAX_SEA_BATCH, BatchEngine, sample_schedule
 from mass_control.scenario import Scenario, load_scenario
 from mass_control.simulate import simulate_law
 
@@ -28,10 +29,12 @@ INERTIA_RANGE = (0.7, 1.3)
 
 
 def spread(scenario: Scenario, n: int) -> list[Scenario]:
-    """``n`` copies of ``scenario`` with the plant's inertia factor spread over the range."""
+    """``n`` copies of ``scenario`` with the plant's inertia factor spread over the range,
+    copy j with seed j of the scenario's sea."""
     return [dataclasses.replace(scenario, plant=dataclasses.replace(
-        scenario.plant, inertia_factor=float(factor)))
-        for factor in np.linspace(*INERTIA_RANGE, n)]
+        scenario.plant, inertia_factor=float(factor),
+        environment=dataclasses.replace(scenario.plant.environment, seed=seed)))
+        for seed, factor in enumerate(np.linspace(*INERTIA_RANGE, n))]
 
 
 def scalar_rate(scenario: Scenario, law: str, duration_s: float,
@@ -49,17 +52,19 @@ def batch_rate(scenario: Scenario, law: str, n: int, duration_s: float,
     """Scenario-steps per second of one :func:`run_batch` of ``n`` scenarios."""
     scenarios = spread(scenario, n)
     schedule = sample_schedule(rate_hz, scenario.plant.dt_s)
+    size = n if scenario.environment.is_calm else MAX_SEA_BATCH
     started = time.perf_counter()
-    run_batch(scenarios, law, duration_s, schedule)
+    for start in range(0, n, size):
+        run_batch(scenarios[start:start + size], law, duration_s, schedule)
     wall_s = time.perf_counter() - started
     return n * round(duration_s / scenario.plant.dt_s) / wall_s
 
 
 def end_to_end_rate(preset: str, law: str, n: int, duration_s: float, dt_s: float,
-                    rate_hz: float | None) -> float:
+                    rate_hz: float | None, sea_state: int | None) -> float:
     """Scenario-steps per second of ``BatchEngine.run_chunk`` on ``n`` campaign cases."""
-    cases = [Case(index, preset, duration_s, law, 0, inertia_scale=float(factor),
-                  odometry_rate_hz=rate_hz)
+    cases = [Case(index, preset, duration_s, law, index, sea_state=sea_state,
+                  inertia_scale=float(factor), odometry_rate_hz=rate_hz)
              for index, factor in enumerate(np.linspace(*INERTIA_RANGE, n))]
     started = time.perf_counter()
     BatchEngine().run_chunk(cases)
@@ -68,14 +73,16 @@ def end_to_end_rate(preset: str, law: str, n: int, duration_s: float, dt_s: floa
 
 
 def bench(preset: str, law: str, sizes: Sequence[int], duration_s: float,
-          rate_hz: float | None, end_to_end: bool) -> Iterator[str]:
+          rate_hz: float | None, end_to_end: bool,
+          sea_state: int | None = None) -> Iterator[str]:
     """The report's lines, each as soon as measured: the scalar rate, then per size the
     batch rate and its ratio to the scalar one."""
-    scenario = load_scenario(preset)
+    scenario = load_scenario(preset, None if sea_state is None else {"sea_state": sea_state})
     scalar = scalar_rate(scenario, law, duration_s, rate_hz)
     rate = "every step" if rate_hz is None else f"{rate_hz:g} Hz"
+    sea = "calm" if sea_state is None else f"sea state {sea_state}"
     yield from [f"preset {preset}, law {law}, {duration_s:g} s at dt = {scenario.plant.dt_s:g} s, "
-             f"odometry {rate}",
+             f"odometry {rate}, {sea}",
              f"scalar loop (simulate_law): {scalar:,.0f} scenario-steps/s",
              f"target end to end: {TARGET_RATE:,} scenario-steps/s",
              "N | batch core scenario-steps/s | x scalar"
@@ -84,6 +91,7 @@ def bench(preset: str, law: str, sizes: Sequence[int], duration_s: float,
         batch = batch_rate(scenario, law, n, duration_s, rate_hz)
         line = f"{n} | {batch:,.0f} | {batch / scalar:.1f}"
         if end_to_end:
-            whole = end_to_end_rate(preset, law, n, duration_s, scenario.plant.dt_s, rate_hz)
+            whole = end_to_end_rate(preset, law, n, duration_s, scenario.plant.dt_s, rate_hz,
+                                    sea_state)
             line += f" | {whole:,.0f} | {whole / scalar:.1f}"
         yield line

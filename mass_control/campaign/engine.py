@@ -30,6 +30,9 @@ from mass_sim.validation import ConfigurationError
 
 AXES = ("x", "y", "psi")
 MIN_BATCH = 16  # BatchEngine: smaller batches run faster in the scalar loop (bench)
+# BatchEngine: scenarios in a sea per batch at most. Each holds its hull's wave and drift
+# coefficients on 360 headings, 25 MB at 200 components and 100 gusts (HullLoads).
+MAX_SEA_BATCH = 128
 VECTOR_SUFFIXES = {"_x": 0, "_y": 1, "_psi": 2}
 
 
@@ -160,15 +163,17 @@ class ScalarEngine:
 
 
 class BatchEngine(ScalarEngine):
-    """The cases of a chunk that the batch core covers (calm water, perfect sensors, no TDE
-    filters: :func:`unsupported_reason`) stepped together, one batch per step, duration and
-    odometry rate (laws mixed); the others, and batches of fewer than ``min_batch`` cases
-    (where numpy's per-call cost makes the batch slower than the scalar loop,
-    docs/performance.md), one by one by the scalar loop. Rows in the cases' order; a batched
-    row's ``wall_s`` is its batch's wall time divided by the batch's size."""
+    """The cases of a chunk that the batch core covers (perfect sensors, a sea's loads
+    sampled on a grid, no TDE filters: :func:`unsupported_reason`) stepped together, one
+    batch per step, duration, odometry rate and load interval (laws mixed; batches in a
+    sea split into ``max_sea_batch`` at most, for memory); the others, and batches of fewer
+    than ``min_batch`` cases (where numpy's per-call cost makes the batch slower than the
+    scalar loop, docs/performance.md), one by one by the scalar loop. Rows in the cases'
+    order; a batched row's ``wall_s`` is its batch's wall time divided by the batch's size."""
 
-    def __init__(self, min_batch: int = MIN_BATCH) -> None:
+    def __init__(self, min_batch: int = MIN_BATCH, max_sea_batch: int = MAX_SEA_BATCH) -> None:
         self.min_batch = min_batch
+        self.max_sea_batch = max_sea_batch
 
     def run_chunk(self, cases: Sequence[Case]) -> list[dict[str, Any]]:
         """One row per case, in order."""
@@ -181,18 +186,28 @@ class BatchEngine(ScalarEngine):
                 scalar.append((position, scenario))
                 continue
             schedule = sample_schedule(case.odometry_rate_hz, scenario.plant.dt_s)
-            key = (scenario.plant.dt_s, case.duration_s, schedule)
+            sea = not scenario.environment.is_calm
+            key = (scenario.plant.dt_s, case.duration_s, schedule,
+                   scenario.environment.load_interval_s if sea else None)
             batches.setdefault(key, []).append((position, scenario))
-        for (_, duration_s, schedule), members in batches.items():
+        for (_, duration_s, schedule, interval), members in batches.items():
             if len(members) < self.min_batch:
                 scalar.extend(members)
                 continue
-            runs = run_batch([scenario for _, scenario in members],
-                             [cases[position].law for position, _ in members], duration_s,
-                             schedule)
-            for (position, scenario), run in zip(members, runs, strict=True):
-                rows[position] = case_row(cases[position], scenario, schedule, run.summary,
-                                          run.saturation)
+            size = len(members) if interval is None else self.max_sea_batch
+            for start in range(0, len(members), size):
+                self._run_batch(cases, members[start:start + size], duration_s, schedule, rows)
         for position, scenario in scalar:
             rows[position] = self.run_case(cases[position], scenario)
         return [rows[position] for position in range(len(cases))]
+
+    @staticmethod
+    def _run_batch(cases: Sequence[Case], members: Sequence[tuple[int, Scenario]],
+                   duration_s: float, schedule: SampleSchedule,
+                   rows: dict[int, dict[str, Any]]) -> None:
+        """Run ``members`` (position in ``cases``, scenario) as one batch into ``rows``."""
+        runs = run_batch([scenario for _, scenario in members],
+                         [cases[position].law for position, _ in members], duration_s, schedule)
+        for (position, scenario), run in zip(members, runs, strict=True):
+            rows[position] = case_row(cases[position], scenario, schedule, run.summary,
+                                      run.saturation)

@@ -114,6 +114,29 @@ class GaussMarkovProcess:
             self._normals = self._rng.standard_normal(_NORMALS_PER_BLOCK)[::-1].tolist()
         return self._normals.pop()
 
+    @property
+    def deviation(self) -> float:
+        """x = value - mean now (same unit as the mean)."""
+        return self._deviation
+
+    @property
+    def decay_and_noise(self) -> tuple[float, float]:
+        """(e^{-mu h}, sqrt(sigma^2 (1 - e^{-2 mu h}))): one step's decay and noise gain."""
+        return self._decay, self._noise
+
+    def take_normals(self, count: int) -> list[float]:
+        """The next ``count`` normals, in the order :meth:`step` would use them, consumed:
+        a caller that steps many processes together (``mass_control.batch``) draws the
+        same sequence. The process itself is not advanced."""
+        taken: list[float] = []
+        while len(taken) < count:
+            if not self._normals:
+                self._normals = self._rng.standard_normal(_NORMALS_PER_BLOCK)[::-1].tolist()
+            block = self._normals[-(count - len(taken)):]
+            del self._normals[-len(block):]
+            taken.extend(reversed(block))
+        return taken
+
     def _bounded(self) -> float:
         p = self.parameters
         value = p.mean + self._deviation

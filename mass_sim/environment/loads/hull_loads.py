@@ -133,6 +133,16 @@ class HullLoads:
         self.components = n
         self.gusts = gusts
 
+    @property
+    def windage(self) -> Windage | None:
+        """The hull above water (None: no wind load)."""
+        return self._windage
+
+    @property
+    def wind_direction_to_rad(self) -> float:
+        """The direction the mean wind blows TO (NED) [rad]."""
+        return self._wind_to_rad
+
     @classmethod
     def from_environment(cls, environment: Environment, force_rao: ForceRaoTable | None = None,
                          drift: DriftTable | None = None, windage: Windage | None = None,

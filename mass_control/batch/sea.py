@@ -1,0 +1,48 @@
+"""The sea of N scenarios' plants, stepped together: the current and the load each step
+holds (:meth:`mass_sim.plant.Plant.prepare_step`), then the current's step after it.
+
+Built from each scenario's own scalar plant (:meth:`PlantScenario.build_plant`), so the
+realised sea of a column is the scalar run's, seed for seed; calm scenarios get zero columns.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from mass_control.batch.current import BatchCurrent
+from mass_control.batch.hull_loads import BatchHullLoads
+from mass_control.batch.plant import BatchPlant
+from mass_sim.scenario import PlantScenario
+
+
+class BatchSea:
+    """Current and U_env of the scenarios in a sea (the others calm)."""
+
+    def __init__(self, scenarios: Sequence[PlantScenario]) -> None:
+        plants = [None if sc.environment.is_calm else sc.build_plant() for sc in scenarios]
+        self.current = BatchCurrent([None if p is None else p.environment.current
+                                     for p in plants])
+        loads = [None if p is None else p.loads for p in plants]
+        self.loads = None if all(load is None for load in loads) else BatchHullLoads(loads)
+
+    @staticmethod
+    def of(scenarios: Sequence[PlantScenario]) -> BatchSea | None:
+        """The sea of ``scenarios``, or None when every one is calm."""
+        if all(sc.environment.is_calm for sc in scenarios):
+            return None
+        return BatchSea(scenarios)
+
+    def prepare_step(self, plant: BatchPlant, t_s: float, state: np.ndarray, dt_s: float,
+                     alive: np.ndarray) -> np.ndarray | None:
+        """Hold the current and U_env (3, N) [N, N, N m, earth] of the step from ``t_s``
+        [s] in ``plant``; return U_env (None without loads)."""
+        plant.current = (self.current.north, self.current.east)
+        if self.loads is not None:
+            plant.load = self.loads.for_step(t_s, state, dt_s, alive)
+        return plant.load
+
+    def after_step(self) -> None:
+        """The current's step, once per plant step."""
+        self.current.step()
