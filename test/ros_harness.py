@@ -156,12 +156,10 @@ class ReceivedMessages(Sequence):
         return len(self.raw)
 
     def __getitem__(self, index: int | slice):  # as a list: a message or a list of them
-        wanted = range(len(self.raw))[index]
-        last = max(wanted) if isinstance(wanted, range) and len(wanted) else wanted
-        if isinstance(last, int):
-            for data in self.raw[len(self._decoded):last + 1]:
-                self._decoded.append(deserialize_message(data, self.kind))
-        return self._decoded[index] if isinstance(index, slice) else self._decoded[wanted]
+        received = len(self.raw)  # the subscription may append meanwhile
+        self._decoded.extend(deserialize_message(data, self.kind)
+                             for data in self.raw[len(self._decoded):received])
+        return self._decoded[index]
 
     def __eq__(self, other: object) -> bool:
         return list(self) == other

@@ -3,7 +3,7 @@ against the scalar offline loop, in the same process (docs/performance.md, "Batc
 
 The batch runs N copies of the scenario with the plant's inertia spread over 0.7..1.3
 (every column a different plant) and, with ``--sea-state``, each its own seed of the sea
-(batches of at most :data:`MAX_SEA_BATCH`, as :class:`BatchEngine` runs them); the scalar
+(in the batches :func:`batches_of` gives, as :class:`BatchEngine` runs them); the scalar
 figure is ``simulate_law`` of the scenario itself. A scenario-step is one plant step (RK4)
 of one scenario with its law sampled at the odometry rate. ``--end-to-end`` also times
 :class:`BatchEngine.run_chunk` on the same cases built from a campaign case each (loading
@@ -20,7 +20,7 @@ import numpy as np
 
 from mass_control.batch.closed_loop import run_batch
 from mass_control.campaign.design import Case
-from mass_control.campaign.engine import MAX_SEA_BATCH, BatchEngine, sample_schedule
+from mass_control.campaign.engine import BatchEngine, batches_of, sample_schedule
 from mass_control.scenario import Scenario, load_scenario
 from mass_control.simulate import simulate_law
 
@@ -52,10 +52,9 @@ def batch_rate(scenario: Scenario, law: str, n: int, duration_s: float,
     """Scenario-steps per second of one :func:`run_batch` of ``n`` scenarios."""
     scenarios = spread(scenario, n)
     schedule = sample_schedule(rate_hz, scenario.plant.dt_s)
-    size = n if scenario.environment.is_calm else MAX_SEA_BATCH
     started = time.perf_counter()
-    for start in range(0, n, size):
-        run_batch(scenarios[start:start + size], law, duration_s, schedule)
+    for batch in batches_of(scenarios, not scenario.environment.is_calm):
+        run_batch(batch, law, duration_s, schedule)
     wall_s = time.perf_counter() - started
     return n * round(duration_s / scenario.plant.dt_s) / wall_s
 

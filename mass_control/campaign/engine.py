@@ -162,6 +162,14 @@ class ScalarEngine:
                         saturation_shares(run.series, scenario.command_limits.max_abs))
 
 
+def batches_of(members: Sequence[Any], in_sea: bool,
+               limit: int = MAX_SEA_BATCH) -> list[Sequence[Any]]:
+    """``members`` as the batches the batch core runs: all at once in calm water, at most
+    ``limit`` at a time in a sea (:data:`MAX_SEA_BATCH`, for memory)."""
+    size = limit if in_sea else max(len(members), 1)
+    return [members[start:start + size] for start in range(0, len(members), size)]
+
+
 class BatchEngine(ScalarEngine):
     """The cases of a chunk that the batch core covers (perfect sensors, a sea's loads
     sampled on a grid, no TDE filters: :func:`unsupported_reason`) stepped together, one
@@ -194,9 +202,8 @@ class BatchEngine(ScalarEngine):
             if len(members) < self.min_batch:
                 scalar.extend(members)
                 continue
-            size = len(members) if interval is None else self.max_sea_batch
-            for start in range(0, len(members), size):
-                self._run_batch(cases, members[start:start + size], duration_s, schedule, rows)
+            for batch in batches_of(members, interval is not None, self.max_sea_batch):
+                self._run_batch(cases, batch, duration_s, schedule, rows)
         for position, scenario in scalar:
             rows[position] = self.run_case(cases[position], scenario)
         return [rows[position] for position in range(len(cases))]

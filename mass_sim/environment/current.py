@@ -109,9 +109,13 @@ class GaussMarkovProcess:
         self._deviation = parameters.sigma * self._normal()
         self.value = self._bounded()
 
+    def _refill(self) -> None:
+        """The next block of normals, kept reversed so that pop() takes them in order."""
+        self._normals = self._rng.standard_normal(_NORMALS_PER_BLOCK)[::-1].tolist()
+
     def _normal(self) -> float:
         if not self._normals:
-            self._normals = self._rng.standard_normal(_NORMALS_PER_BLOCK)[::-1].tolist()
+            self._refill()
         return self._normals.pop()
 
     @property
@@ -131,7 +135,7 @@ class GaussMarkovProcess:
         taken: list[float] = []
         while len(taken) < count:
             if not self._normals:
-                self._normals = self._rng.standard_normal(_NORMALS_PER_BLOCK)[::-1].tolist()
+                self._refill()
             block = self._normals[-(count - len(taken)):]
             del self._normals[-len(block):]
             taken.extend(reversed(block))
