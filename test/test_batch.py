@@ -118,6 +118,8 @@ def random_parameters(rng, law):
     parameters["L"] = float(rng.choice([0.001, 0.002]))
     if law != "cst":
         parameters["mbar_scaling"] = str(rng.choice(["interval", "constant"]))
+        for option in ("tde_filter_hz", "state_filter_hz"):  # each on in about half
+            parameters[option] = float(rng.uniform(1.0, 50.0) * (rng.random() < 0.5))
     if law == "ast_tde":
         parameters["adaptation"] = str(rng.choice(["shtessel", "paper"]))
         parameters["k1_initial"] = [float(x) for x in rng.uniform(0.0, 0.05, 3)]
@@ -164,7 +166,8 @@ def test_each_law_behind_its_limits_equals_the_scalar_law_sample_by_sample(law):
 
 def mixed_cases():
     """A seeded random mix: three laws, mismatch, gains, command limits, odometry rates, the
-    diverging literal preset, a sea, and a case the batch core leaves to the scalar loop."""
+    diverging literal preset, a sea, sensor noise with the TDE's filters, and a case the
+    batch core leaves to the scalar loop."""
     rng = np.random.default_rng(2026)
     cases = []
     for index in range(14):
@@ -184,8 +187,12 @@ def mixed_cases():
                           odometry_rate_hz=[None, 100.0][index % 2],
                           settings=tuple(settings)))
     cases.append(Case(14, "paper", 12.0, "st_tde", 1, sea_state=3))  # batched since the sea
-    cases.append(Case(15, "paper", 12.0, "ast_tde", 2,
-                      settings=(("scenario.sensors.preset", "gnss"),)))
+    cases.append(Case(15, "paper", 12.0, "ast_tde", 2,  # left to the scalar loop
+                      settings=(("scenario.sensors.preset", "gnss"),
+                                ("scenario.sensors.latency_steps", 2))))
+    cases.append(Case(16, "paper", 12.0, "ast_tde", 2,
+                      settings=(("scenario.sensors.preset", "gnss"), ("law.tde_filter_hz", 5.0),
+                                ("law.state_filter_hz", 10.0))))
     return cases
 
 
@@ -209,13 +216,10 @@ def test_batch_engine_rows_equal_the_scalar_engine_rows_on_a_random_mix():
 
 
 def test_a_case_outside_the_batch_core_is_named_and_refused():
-    scenario = load_scenario("paper", settings={
-        "control.law_overrides.st_tde.tde_filter_hz": 5.0})
-    assert unsupported_reason(scenario, "st_tde") == "st_tde.tde_filter_hz > 0"
-    gnss = load_scenario("paper", {"sensors": "gnss"})
-    assert unsupported_reason(gnss, "cst") == "sensors are not perfect"
-    with pytest.raises(ConfigurationError, match=r"cannot run st_tde here: st_tde\.tde_filter"):
-        run_batch([scenario], "st_tde", 1.0)
+    late = load_scenario("paper", {"sensors": "gnss"}, settings={"sensors.latency_steps": 1})
+    assert unsupported_reason(late) == "sensors with latency"
+    with pytest.raises(ConfigurationError, match="cannot run st_tde here: sensors with latency"):
+        run_batch([late], "st_tde", 1.0)
 
 
 def test_bench_prints_rates_and_refuses_bad_sizes():
@@ -224,6 +228,12 @@ def test_bench_prints_rates_and_refuses_bad_sizes():
     lines = done.stdout.splitlines()
     assert lines[-2].startswith("1 | ") and lines[-1].startswith("3 | ")
     assert "scalar loop (simulate_law)" in done.stdout
+    assert "calm, perfect sensors" in done.stdout
+    noisy = run_campaign("bench", "--sizes", "2", "--duration", "0.05", "--sea-state", "2",
+                         "--sensors", "gnss")
+    assert noisy.returncode == 0, noisy.stderr
+    assert "sea state 2, sensors gnss" in noisy.stdout and noisy.stdout.endswith("\n")
+    assert noisy.stdout.splitlines()[-1].startswith("2 | ")
     bad = run_campaign("bench", "--sizes", "0")
     assert bad.returncode == 2
     assert bad.stderr.strip().splitlines() == [
@@ -236,7 +246,8 @@ def test_batches_under_min_batch_and_unsupported_cases_run_in_the_scalar_loop(mo
 
     monkeypatch.setattr("mass_control.campaign.engine.run_batch", refuse)
     cases = [Case(0, "paper", 0.5, "cst", 0),
-             Case(1, "paper", 0.5, "ast_tde", 0, settings=(("scenario.sensors.preset", "gnss"),))]
+             Case(1, "paper", 0.5, "ast_tde", 0, settings=(("scenario.sensors.preset", "gnss"),
+                                                            ("scenario.sensors.latency_steps", 1)))]
     rows = BatchEngine(min_batch=2).run_chunk(cases)
     assert [row["case_index"] for row in rows] == [0, 1]
     assert [row["bounded"] for row in rows] == [True, True]

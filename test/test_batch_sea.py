@@ -131,12 +131,12 @@ def test_batch_sea_runs_equal_the_scalar_runs_on_every_metric():
 
 
 def test_what_the_batch_core_leaves_to_the_scalar_loop_in_a_sea():
-    assert unsupported_reason(load_scenario("paper", {"sea_state": 4}), "cst") is None
+    assert unsupported_reason(load_scenario("paper", {"sea_state": 4})) is None
     every_step = load_scenario("paper", {"sea_state": 4},
                                settings={"environment.load_interval_s": 0.0})
-    assert unsupported_reason(every_step, "cst") == "load_interval_s 0 (the waves at every step)"
+    assert unsupported_reason(every_step) == "load_interval_s 0 (the waves at every step)"
     noisy = load_scenario("paper", {"sea_state": 4, "sensors": "gnss"})
-    assert unsupported_reason(noisy, "cst") == "sensors are not perfect"
+    assert unsupported_reason(noisy) is None  # test_batch_sensors.py
 
 
 def test_sea_batches_are_split_to_bound_their_memory(monkeypatch):

@@ -1,18 +1,19 @@
 """The offline closed loop (:func:`mass_control.offline.closed_loop.run_closed_loop`) for N
-scenarios with perfect sensors, in calm water or a sea, stepped together, each with its own
-law.
+scenarios, in calm water or a sea, on the true state or through sensor noise, stepped
+together, each with its own law.
 
 What the scalar loop does per scenario, this does per column: RK4 at dt with the body wrench
 held between samples (U_c = J(psi) tau at each step), in a sea with the step's current and
 load held too (:class:`BatchSea`: the scalar plant's ``prepare_step``, then its
 current steps after the step), the law behind its limits at the
-schedule's sample steps (the same steps for all N), the initial whole turn of the yaw, the
+schedule's sample steps (the same steps for all N) on the true state with the initial whole
+turn of the yaw or, with sensors, on the odometry of :class:`BatchSensors`, the
 metrics accumulated on the fly, and the divergence check of every sample with the scenario's
 own limits and the scalar loop's reason. A diverged scenario is frozen (its state no longer
 advances, its metrics are None); the others go on. Scenarios may differ in vessel, Coriolis
 form, mismatch, disturbance options, sea state and seed, reference, initial state, law and
-its parameters, command and divergence limits; they share dt, duration, schedule and the
-load interval.
+its parameters, command and divergence limits, sensor noise; they share dt, duration,
+schedule and the load interval.
 """
 
 from __future__ import annotations
@@ -25,12 +26,13 @@ import numpy as np
 
 from mass_control.batch.controller import BatchController
 from mass_control.batch.disturbance import BatchDisturbance
-from mass_control.batch.laws import unsupported_parameters
+from mass_control.batch.laws import Reference
 from mass_control.batch.limits import earth_from_body
 from mass_control.batch.metrics import BatchMetrics
 from mass_control.batch.model import BatchShipModel, body_velocities
 from mass_control.batch.plant import BatchPlant
 from mass_control.batch.sea import BatchSea
+from mass_control.batch.sensors import BatchSensors, unsupported_sensors
 from mass_control.controller.heading import initial_turn
 from mass_control.laws.parameters import LawParameters
 from mass_control.laws.registry import law_entry
@@ -62,15 +64,11 @@ def law_parameters(scenarios: Sequence[Scenario], law: str) -> list[LawParameter
     return result
 
 
-def unsupported_reason(scenario: Scenario, law: str,
-                       params: LawParameters | None = None) -> str | None:
-    """Why the batch core cannot run ``law`` in ``scenario`` (None: it can); ``params``:
-    the law's parameters there, if already read."""
+def unsupported_reason(scenario: Scenario) -> str | None:
+    """Why the batch core cannot run ``scenario`` (None: it can, with any law)."""
     if not scenario.environment.is_calm and scenario.environment.load_interval_s == 0.0:
         return "load_interval_s 0 (the waves at every step)"
-    if not scenario.sensors.is_perfect:
-        return "sensors are not perfect"
-    return unsupported_parameters(params or law_parameters([scenario], law)[0])
+    return unsupported_sensors(scenario.sensors)
 
 
 def _column_limits(scenarios: Sequence[Scenario]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -102,15 +100,17 @@ class _References:
 
 
 def _parameters(scenarios: Sequence[Scenario], laws: Sequence[str]) -> list[LawParameters]:
-    """Each scenario's law parameters, refused with the reason if the batch cannot run it."""
+    """Each scenario's law parameters; a scenario the batch cannot run is refused with the
+    reason."""
+    for scenario, law in zip(scenarios, laws, strict=True):
+        reason = unsupported_reason(scenario)
+        if reason is not None:
+            raise ConfigurationError(f"the batch core cannot run {law} here: {reason}")
     params: list[LawParameters | None] = [None] * len(scenarios)
     for law in set(laws):
         members = [j for j, name in enumerate(laws) if name == law]
         for j, parameters in zip(members, law_parameters([scenarios[j] for j in members], law),
                                  strict=True):
-            reason = unsupported_reason(scenarios[j], law, parameters)
-            if reason is not None:
-                raise ConfigurationError(f"the batch core cannot run {law} here: {reason}")
             params[j] = parameters
     return [p for p in params if p is not None]
 
@@ -121,6 +121,24 @@ def _sum(disturbance: tuple | None, load: np.ndarray | None) -> np.ndarray | Non
         return load
     stacked = np.stack(disturbance)
     return stacked if load is None else stacked + load
+
+
+def _law_on_odometry(controller: BatchController, sensors: BatchSensors, stamp_ns: int,
+                     step: int, state: np.ndarray, eta_true: np.ndarray,
+                     reference: Reference) -> np.ndarray:
+    """The body wrench tau (3, N) of a sample from the laws on the measured odometry and
+    the desired yaw continued (:class:`BatchSensors`), as the scalar loop's
+    ``_step_on_odometry``; a perfect column's law reads ``eta_true`` (its yaw turned) and
+    the true velocity, as the scalar loop without a sensor."""
+    eta, eta_dot, psi_d = sensors.measure(step, state, reference[0][2])
+    eta_d = np.broadcast_to(reference[0], eta.shape).copy()
+    if sensors.perfect is not None:
+        eta = np.where(sensors.perfect, eta_true, eta)
+        eta_dot = np.where(sensors.perfect, state[3:], eta_dot)
+        psi_d = np.where(sensors.perfect, eta_d[2], psi_d)
+    eta_d[2] = psi_d
+    c, s = np.cos(eta[2]), np.sin(eta[2])
+    return controller.step(stamp_ns, c, s, eta, eta_dot, (eta_d, *reference[1:]))[0]
 
 
 def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration_s: float,
@@ -141,6 +159,7 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
                        BatchDisturbance([sc.plant.disturbance for sc in scenarios],
                                         true_vessels))
     sea = BatchSea.of([sc.plant for sc in scenarios])
+    sensors = BatchSensors.of(scenarios, dt_s)
     controller = BatchController(params, [sc.plant.vessel for sc in scenarios], coriolis,
                                  [sc.command_limits for sc in scenarios])
     references = _References(scenarios)
@@ -173,7 +192,17 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
                 eta[2] = np.where(turn != 0.0, eta[2] + turn, eta[2])
                 eta_dot = state[3:]
                 c, s = np.cos(eta[2]), np.sin(eta[2])
-                tau, u = controller.step(stamp_ns, c, s, eta, eta_dot, reference)
+                if sensors is None:
+                    tau, u = controller.step(stamp_ns, c, s, eta, eta_dot, reference)
+                    trig = (c, s) if turn_free else None
+                else:
+                    tau = _law_on_odometry(controller, sensors, stamp_ns, step, state, eta,
+                                           reference)
+                    trig = (np.cos(state[2]), np.sin(state[2]))
+                    held = trig if sensors.perfect is None else (
+                        np.where(sensors.perfect, c, trig[0]),
+                        np.where(sensors.perfect, s, trig[1]))
+                    u = earth_from_body(*held, tau)  # at the true yaw (perfect: the law's)
                 d = plant.disturbance.force_earth(t_s, c, s,
                                                   *body_velocities(c, s, eta_dot[0], eta_dot[1]),
                                                   eta_dot[2])
@@ -191,7 +220,6 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
                     alive[j] = False
                 if not alive.any():
                     break
-                trig = (c, s) if turn_free else None
             else:
                 c, s = np.cos(state[2]), np.sin(state[2])
                 u = earth_from_body(c, s, tau)

@@ -3,8 +3,10 @@ bracket (Eq. 6-10), fixed or adaptive gains (Eq. 11, both rules), CST (Eq. 10) a
 laws (Eq. 12-15, both ``mbar_scaling`` options). Every vector is (3, N), axes x, y, psi.
 
 All scenarios of a batch are sampled at the same stamps; only L (the first interval) and the
-parameters differ per column. The TDE's ``tde_filter_hz`` and ``state_filter_hz`` are not
-here: :func:`unsupported_parameters` names them and the scalar loop runs those cases.
+parameters differ per column, the TDE's two noise options (``tde_filter_hz``,
+``state_filter_hz``) included: :class:`BatchLowPass` and :class:`BatchAlphaBetaGamma` are
+:mod:`mass_sim.sensors.filters` per column, off (the paper's law) where a column's
+frequency is 0.
 """
 
 from __future__ import annotations
@@ -21,14 +23,6 @@ from mass_sim.timing import NANOSECONDS
 Reference = tuple[np.ndarray, np.ndarray, np.ndarray]  # eta_d, eta_d_dot, eta_d_ddot
 
 
-def unsupported_parameters(params: LawParameters) -> str | None:
-    """Why the batch core cannot run a law with ``params`` (None: it can)."""
-    for name in ("tde_filter_hz", "state_filter_hz"):
-        if getattr(params, name, 0.0) > 0.0:
-            return f"{params.law}.{name} > 0"
-    return None
-
-
 def vectors(params: Sequence[LawParameters], name: str) -> np.ndarray:
     """The 3-vector parameter ``name`` of each scenario, as a (3, N) array."""
     return np.asarray([getattr(p, name) for p in params], dtype=float).T.copy()
@@ -39,6 +33,62 @@ def nominal_forces(model: BatchShipModel, c: np.ndarray, s: np.ndarray,
     """N(eta, eta_dot) of the nominal model at the yaw of cos ``c``, sin ``s``."""
     u, v = body_velocities(c, s, eta_dot[0], eta_dot[1])
     return model.nominal_forces(c, s, eta_dot[0], eta_dot[1], eta_dot[2], u, v)
+
+
+def _frequencies(params: Sequence[LawParameters], name: str) -> np.ndarray | None:
+    """The TDE option ``name`` [Hz] of each column (N,), None where no column has it on."""
+    frequency = np.asarray([getattr(p, name, 0.0) for p in params], dtype=float)
+    return frequency if frequency.any() else None
+
+
+class BatchLowPass:
+    """:class:`~mass_sim.sensors.filters.LowPassFilter` of cut-off ``cutoff_hz`` (N,) per
+    column at one sample every ``dt_s`` (N,) [s], on (3, N) columns; 0 Hz passes unchanged."""
+
+    def __init__(self, cutoff_hz: np.ndarray, dt_s: np.ndarray) -> None:
+        omega_h = 2.0 * np.pi * cutoff_hz * dt_s
+        self.on = cutoff_hz > 0.0
+        self.a = np.exp(-omega_h)  # e^{-omega_c h}
+        self.b = -np.expm1(-omega_h)  # 1 - a
+        self.value: np.ndarray | None = None
+
+    def update(self, x: np.ndarray) -> np.ndarray:
+        """y_k = a y_{k-1} + (1 - a) x_k (the first sample passes unchanged)."""
+        if self.value is None:
+            self.value = x
+        else:
+            self.value = np.where(self.on, self.a * self.value + self.b * x, x)
+        return self.value
+
+
+class BatchAlphaBetaGamma:
+    """:class:`~mass_sim.sensors.filters.AlphaBetaGammaFilter` with its poles at
+    ``pole_hz`` (N,) per column, one position every ``dt_s`` (N,) [s], on (3, N) columns;
+    started at the first sample at the measured position and velocity, at rest."""
+
+    def __init__(self, pole_hz: np.ndarray, dt_s: np.ndarray) -> None:
+        m = -np.expm1(-2.0 * np.pi * pole_hz * dt_s)  # 1 - theta
+        self.on = pole_hz > 0.0
+        self.h = dt_s
+        self.alpha = m * (3.0 - 3.0 * m + m * m)  # 1 - theta^3
+        self.beta_h = 1.5 * m * m * (2.0 - m) / dt_s  # 1.5 (1 - theta^2)(1 - theta) / h
+        self.gamma_2_h2 = 2.0 * (0.5 * m**3) / (dt_s * dt_s)  # 2 gamma / h^2
+        self.state: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    def update(self, z: np.ndarray, z_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(velocity, acceleration) (3, N) estimated from the position ``z``; where a
+        column is off, its ``z_dot`` and no acceleration."""
+        if self.state is None:
+            self.state = (z, z_dot, np.zeros_like(z))
+        else:
+            h = self.h
+            x, v, a = self.state
+            x_p = x + h * v + 0.5 * h * h * a  # constant-acceleration prediction
+            v_p = v + h * a
+            residual = z - x_p
+            self.state = (x_p + self.alpha * residual, v_p + self.beta_h * residual,
+                          a + self.gamma_2_h2 * residual)
+        return np.where(self.on, self.state[1], z_dot), self.state[2]
 
 
 class BatchGains:
@@ -90,6 +140,12 @@ class BatchLaw:
             self.mbar = self.mbar_nominal
             self.scale_with_interval = np.asarray([p.mbar_scaling == "interval"
                                                    for p in params])
+            cutoff = _frequencies(params, "tde_filter_hz")
+            self.estimate_filter = None if cutoff is None else BatchLowPass(cutoff,
+                                                                            self.big_l)
+            pole = _frequencies(params, "state_filter_hz")
+            self.state_filter = None if pole is None else BatchAlphaBetaGamma(pole,
+                                                                              self.big_l)
         n = len(params)
         self.s = np.zeros((3, n))
         self.integral = np.zeros((3, n))
@@ -99,7 +155,11 @@ class BatchLaw:
     def step(self, stamp_ns: int, c: np.ndarray, s: np.ndarray, eta: np.ndarray,
              eta_dot: np.ndarray, reference: Reference) -> np.ndarray:
         """U_c [N, N, N m] for the measurements (eta, eta_dot) (3, N) at ``stamp_ns``;
-        ``c``, ``s``: cos and sin of eta's yaw row."""
+        ``c``, ``s``: cos and sin of eta's yaw row; with ``state_filter_hz`` a column's
+        velocity and acceleration are its filter's."""
+        filtered_acceleration = None
+        if self.tde and self.state_filter is not None:
+            eta_dot, filtered_acceleration = self.state_filter.update(eta, eta_dot)
         if self._previous_stamp_ns is None:
             dt_s: float | np.ndarray = self.big_l
             if self.tde:
@@ -121,7 +181,7 @@ class BatchLaw:
         if not self.tde:
             m_v = self.model.inertia_times(c, s, (v[0], v[1], v[2]))
             return np.stack((m_v[0] + n[0], m_v[1] + n[1], m_v[2] + n[2]))
-        return self._tde_command(dt_s, eta, v, np.stack(n))
+        return self._tde_command(dt_s, eta, v, np.stack(n), filtered_acceleration)
 
     def _start_history(self, eta: np.ndarray, eta_dot: np.ndarray) -> None:
         """Constant-velocity history at spacing L in steady state (laws/tde.py)."""
@@ -133,15 +193,20 @@ class BatchLaw:
         self._u_1 = self._n_1
 
     def _tde_command(self, h_0: float | np.ndarray, eta: np.ndarray, v: np.ndarray,
-                     n: np.ndarray) -> np.ndarray:
-        """Eq. 12-14 with the second divided difference over the real intervals."""
+                     n: np.ndarray, filtered_acceleration: np.ndarray | None) -> np.ndarray:
+        """Eq. 12-14 with the second divided difference over the real intervals (or, in
+        a column with a state filter, its acceleration), P~ low-passed where asked."""
         h_1 = self._h_1
         ratio = h_0 / self.big_l
         self.mbar = np.where(self.scale_with_interval, self.mbar_nominal * ratio,
                              self.mbar_nominal)
         acc_hat = 2.0 * ((eta - self._eta_1) / h_0 - (self._eta_1 - self._eta_2) / h_1) / (
             h_0 + h_1)
+        if filtered_acceleration is not None:
+            acc_hat = np.where(self.state_filter.on, filtered_acceleration, acc_hat)
         self.estimate = self._u_1 - self._n_1 - self.mbar * acc_hat
+        if self.estimate_filter is not None:
+            self.estimate = self.estimate_filter.update(self.estimate)
         u = self.mbar * v + n + self.estimate
         self._eta_2, self._eta_1, self._h_1 = self._eta_1, eta, h_0
         self._u_1, self._n_1 = u, n

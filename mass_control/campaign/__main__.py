@@ -134,7 +134,7 @@ def _bench(args: argparse.Namespace) -> int:
     if args.sea_state is not None and not 0 <= args.sea_state <= 6:
         raise ConfigurationError(f"--sea-state must be 0..6, got {args.sea_state}")
     for line in bench(args.preset, args.law, _sizes(args.sizes), duration_s, rate_hz,
-                      args.end_to_end, args.sea_state):
+                      args.end_to_end, args.sea_state, args.sensors):
         print(line, flush=True)
     return 0
 
@@ -153,8 +153,8 @@ def _parser() -> argparse.ArgumentParser:
                      help="local worker processes (default: one per core)")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
     run.add_argument("--engine", choices=sorted(ENGINES), default="batch",
-                     help="what runs a chunk: batch (default; the batch core for calm "
-                          "water and perfect sensors, the scalar loop for the rest) or scalar")
+                     help="what runs a chunk: batch (default; the batch core where it "
+                          "covers the case, the scalar loop for the rest) or scalar")
     run.set_defaults(handler=_run)
     report = commands.add_parser("report", help="re-make summary.json and the report of DIR")
     report.add_argument("directory", type=Path)
@@ -167,6 +167,8 @@ def _parser() -> argparse.ArgumentParser:
     timing.add_argument("--preset", default="paper", help="scenario preset or path")
     timing.add_argument("--sea-state", type=int, default=None,
                         help="sea state 0..6, each run its own seed (default: calm)")
+    timing.add_argument("--sensors", default=None, metavar="PRESET",
+                        help="sensor preset (perfect, gnss, rtk; default: the scenario's)")
     timing.add_argument("--duration", type=float, default=2.0,
                         help="simulated seconds per run (default 2)")
     timing.add_argument("--odometry-rate", type=float, default=None,

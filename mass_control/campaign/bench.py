@@ -60,10 +60,12 @@ def batch_rate(scenario: Scenario, law: str, n: int, duration_s: float,
 
 
 def end_to_end_rate(preset: str, law: str, n: int, duration_s: float, dt_s: float,
-                    rate_hz: float | None, sea_state: int | None) -> float:
+                    rate_hz: float | None, sea_state: int | None,
+                    sensors: str | None = None) -> float:
     """Scenario-steps per second of ``BatchEngine.run_chunk`` on ``n`` campaign cases."""
+    settings = () if sensors is None else (("scenario.sensors.preset", sensors),)
     cases = [Case(index, preset, duration_s, law, index, sea_state=sea_state,
-                  inertia_scale=float(factor), odometry_rate_hz=rate_hz)
+                  inertia_scale=float(factor), odometry_rate_hz=rate_hz, settings=settings)
              for index, factor in enumerate(np.linspace(*INERTIA_RANGE, n))]
     started = time.perf_counter()
     BatchEngine().run_chunk(cases)
@@ -73,15 +75,16 @@ def end_to_end_rate(preset: str, law: str, n: int, duration_s: float, dt_s: floa
 
 def bench(preset: str, law: str, sizes: Sequence[int], duration_s: float,
           rate_hz: float | None, end_to_end: bool,
-          sea_state: int | None = None) -> Iterator[str]:
+          sea_state: int | None = None, sensors: str | None = None) -> Iterator[str]:
     """The report's lines, each as soon as measured: the scalar rate, then per size the
-    batch rate and its ratio to the scalar one."""
-    scenario = load_scenario(preset, None if sea_state is None else {"sea_state": sea_state})
+    batch rate and its ratio to the scalar one; ``sensors``: a preset for every run."""
+    scenario = load_scenario(preset, {"sea_state": sea_state, "sensors": sensors})
     scalar = scalar_rate(scenario, law, duration_s, rate_hz)
     rate = "every step" if rate_hz is None else f"{rate_hz:g} Hz"
     sea = "calm" if sea_state is None else f"sea state {sea_state}"
+    sensed = "perfect sensors" if scenario.sensors.is_perfect else f"sensors {sensors}"
     yield from [f"preset {preset}, law {law}, {duration_s:g} s at dt = {scenario.plant.dt_s:g} s, "
-             f"odometry {rate}, {sea}",
+             f"odometry {rate}, {sea}, {sensed}",
              f"scalar loop (simulate_law): {scalar:,.0f} scenario-steps/s",
              f"target end to end: {TARGET_RATE:,} scenario-steps/s",
              "N | batch core scenario-steps/s | x scalar"
@@ -91,6 +94,6 @@ def bench(preset: str, law: str, sizes: Sequence[int], duration_s: float,
         line = f"{n} | {batch:,.0f} | {batch / scalar:.1f}"
         if end_to_end:
             whole = end_to_end_rate(preset, law, n, duration_s, scenario.plant.dt_s, rate_hz,
-                                    sea_state)
+                                    sea_state, sensors)
             line += f" | {whole:,.0f} | {whole / scalar:.1f}"
         yield line

@@ -3,7 +3,7 @@
 An engine is any picklable object with ``run_chunk(cases) -> rows``: one row (a flat dict,
 :func:`case_row`) per case, in the cases' order, and equal for equal cases whatever process
 runs it. :class:`ScalarEngine` runs each case with :func:`mass_control.simulate.simulate_law`;
-:class:`BatchEngine` (the default) steps the calm-water, perfect-sensor cases of a chunk
+:class:`BatchEngine` (the default) steps the cases of a chunk that the batch core covers
 together with :func:`mass_control.batch.closed_loop.run_batch` and gives the others to the
 scalar loop; both give the same rows (``test/test_batch.py``).
 """
@@ -22,6 +22,7 @@ from mass_control.analysis.metrics import saturation_shares
 from mass_control.analysis.summary import run_summary
 from mass_control.batch.closed_loop import run_batch, unsupported_reason
 from mass_control.campaign.design import Case
+from mass_control.laws.registry import law_entry
 from mass_control.offline.sampling import SampleSchedule
 from mass_control.scenario import Scenario, load_scenario
 from mass_control.simulate import simulate_law
@@ -63,8 +64,10 @@ def code_version() -> str:
 def _law_settings(scenario: Scenario, law: str,
                   settings: Sequence[tuple[str, Any]]) -> dict[str, Any]:
     """``law.<name>`` settings as scenario paths ``control.law_overrides.<law>.<name>``;
-    ``law.k1_x`` replaces the x entry of the vector ``k1`` of the law's parameters."""
-    parameters = scenario.law_parameters(law)
+    ``law.k1_x`` replaces the x entry of the vector ``k1`` of the law's parameters; an
+    optional parameter the law's file leaves out (``tde_filter_hz``) is one too."""
+    parameters = {**law_entry(law).parameters.optional_defaults(),
+                  **scenario.law_parameters(law)}
     changed: dict[str, Any] = {}
     for axis, value in settings:
         name = axis.removeprefix("law.")
@@ -171,8 +174,8 @@ def batches_of(members: Sequence[Any], in_sea: bool,
 
 
 class BatchEngine(ScalarEngine):
-    """The cases of a chunk that the batch core covers (perfect sensors, a sea's loads
-    sampled on a grid, no TDE filters: :func:`unsupported_reason`) stepped together, one
+    """The cases of a chunk that the batch core covers (a sea's loads sampled on a grid,
+    sensors without latency or dropouts: :func:`unsupported_reason`) stepped together, one
     batch per step, duration, odometry rate and load interval (laws mixed; batches in a
     sea split into ``max_sea_batch`` at most, for memory); the others, and batches of fewer
     than ``min_batch`` cases (where numpy's per-call cost makes the batch slower than the
@@ -190,7 +193,7 @@ class BatchEngine(ScalarEngine):
         scalar: list[tuple[int, Scenario]] = []
         for position, case in enumerate(cases):
             scenario = case_scenario(case)
-            if unsupported_reason(scenario, case.law) is not None:
+            if unsupported_reason(scenario) is not None:
                 scalar.append((position, scenario))
                 continue
             schedule = sample_schedule(case.odometry_rate_hz, scenario.plant.dt_s)

@@ -131,14 +131,11 @@ class SensorModel:
         self._latency = p.latency_steps
         self._ring_states: list[State | None] = [None] * (p.latency_steps + 1)
         self._ring_steps = [-1] * (p.latency_steps + 1)
-        rngs = {name: generator(channel_sequence(sequence, name)) for name in CHANNELS}
-        self._losses = _losses(p, dt_s, rngs["dropout"])
-        self._channels = _channels(p, dt_s, rngs) if p.has_noise else ()
-        self._block_start = -BLOCK_STEPS
+        self._losses = _losses(p, dt_s, generator(channel_sequence(sequence, "dropout")))
+        self.noise = SensorNoise(p, dt_s, sequence) if p.has_noise else None
+        self._block_start = -BLOCK_STEPS  # blocks are drawn when a step first needs one
         self._lost: tuple[bool, ...] | list[bool] = _NEVER_LOST
         self._noise: list[list[float]] = []
-        if not self._perfect:
-            self._next_block()
 
     def measure(self, step: int, state: State) -> OdometrySample | None:
         """The odometry published at plant step ``step`` (non-decreasing from call to call),
@@ -152,7 +149,7 @@ class SensorModel:
         measured = self._delayed(step, state) if self._latency else state
         if measured is None or self._lost[offset]:
             return None
-        if not self._channels:
+        if self.noise is None:
             return odometry_from_state(measured)
         dx, dy, dpsi, du, dv, dr = self._noise[offset]
         psi = measured[2] + dpsi
@@ -193,25 +190,34 @@ class SensorModel:
         self._block_start += BLOCK_STEPS
         if self._losses is not None:
             self._lost = self._losses.block(BLOCK_STEPS)
-        if self._channels:
-            self._noise = np.stack([channel.block(BLOCK_STEPS) for channel in self._channels],
-                                   axis=1).tolist()
+        if self.noise is not None:
+            self._noise = self.noise.block(BLOCK_STEPS).tolist()
 
 
-def _channels(p: SensorParameters, dt_s: float,
-              rngs: dict[str, np.random.Generator]) -> tuple[WhitePlusBias, ...]:
-    """The six noise channels at model scale, in the order of the noise tuple."""
-    position = (p.position_white_sigma_m, p.position_bias_sigma_m,
-                p.position_bias_time_constant_s, dt_s)
-    heading = (math.radians(p.heading_white_sigma_deg), math.radians(p.heading_bias_sigma_deg),
-               p.heading_bias_time_constant_s, dt_s)
-    return (WhitePlusBias(*position, rngs["north"]),
-            WhitePlusBias(*position, rngs["east"]),
-            WhitePlusBias(*heading, rngs["heading"]),
-            WhitePlusBias(p.surge_sigma_mps, 0.0, 1.0, dt_s, rngs["surge"]),
-            WhitePlusBias(p.sway_sigma_mps, 0.0, 1.0, dt_s, rngs["sway"]),
-            WhitePlusBias(math.radians(p.yaw_rate_sigma_deg_s), 0.0, 1.0, dt_s,
-                          rngs["yaw_rate"]))
+class SensorNoise:
+    """The six noise channels of model-scale ``p`` (north, east [m], heading [rad], surge,
+    sway [m/s], yaw rate [rad/s]), each from its own child of ``sequence``, one value per
+    plant step of ``dt_s`` [s]."""
+
+    def __init__(self, p: SensorParameters, dt_s: float,
+                 sequence: np.random.SeedSequence) -> None:
+        rngs = {name: generator(channel_sequence(sequence, name)) for name in CHANNELS}
+        position = (p.position_white_sigma_m, p.position_bias_sigma_m,
+                    p.position_bias_time_constant_s, dt_s)
+        heading = (math.radians(p.heading_white_sigma_deg),
+                   math.radians(p.heading_bias_sigma_deg), p.heading_bias_time_constant_s,
+                   dt_s)
+        self._channels = (WhitePlusBias(*position, rngs["north"]),
+                          WhitePlusBias(*position, rngs["east"]),
+                          WhitePlusBias(*heading, rngs["heading"]),
+                          WhitePlusBias(p.surge_sigma_mps, 0.0, 1.0, dt_s, rngs["surge"]),
+                          WhitePlusBias(p.sway_sigma_mps, 0.0, 1.0, dt_s, rngs["sway"]),
+                          WhitePlusBias(math.radians(p.yaw_rate_sigma_deg_s), 0.0, 1.0, dt_s,
+                                        rngs["yaw_rate"]))
+
+    def block(self, steps: int) -> np.ndarray:
+        """The noise of the next ``steps`` steps, (steps, 6), columns in the order above."""
+        return np.stack([channel.block(steps) for channel in self._channels], axis=1)
 
 
 def _losses(p: SensorParameters, dt_s: float,

@@ -1,0 +1,110 @@
+"""The batch core through sensor noise: the odometry and the closed loop against the scalar
+code (SensorModel.measure read back by HeadingContinuity, one scenario at a time, Python
+floats), on mixes of presets, laws, sea states, seeds and odometry rates."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mass_control.batch.closed_loop import unsupported_reason
+from mass_control.batch.sensors import BatchSensors
+from mass_control.campaign.design import Case
+from mass_control.campaign.engine import BatchEngine, ScalarEngine
+from mass_control.controller.heading import HeadingContinuity
+from mass_control.scenario import load_scenario
+from mass_sim.measurement import odometry_from_state
+from mass_sim.sensors.model import BLOCK_STEPS
+
+DT_S = 0.001
+# A heading noise of 90 deg white makes the measured yaw cross +-pi and jump by turns, so
+# that both unwraps (measured against the last measured, desired against the last desired)
+# take their turns; the others are the presets.
+WILD = {"sensors.preset": "gnss", "sensors.heading_white_sigma_deg": 90.0}
+
+
+def test_batch_odometry_equals_each_scalar_sensor_read_back():
+    scenarios = [load_scenario("paper", {"seed": 3, "sensors": "gnss"}),
+                 load_scenario("paper", {"seed": 4}),
+                 load_scenario("paper", {"seed": 5, "sensors": "rtk"}),
+                 load_scenario("paper", {"seed": 6}, settings=WILD)]
+    batch = BatchSensors(scenarios, DT_S)
+    models = [scenario.make_sensor() for scenario in scenarios]
+    headings = [HeadingContinuity() for _ in scenarios]
+    rng = np.random.default_rng(2)
+    state = np.zeros((6, len(scenarios)))
+    state[2] = rng.uniform(-3.0, 3.0, len(scenarios))
+    turns = 0
+    for step in range(0, 2 * BLOCK_STEPS + 500, 7):  # into the third block
+        desired = 0.01 * step + rng.uniform(-0.1, 0.1, len(scenarios))  # turns past 2 pi
+        eta, eta_dot, psi_d = batch.measure(step, state, desired)
+        for j, (model, heading) in enumerate(zip(models, headings, strict=True)):
+            true = tuple(state[:, j].tolist())
+            # perfect: the true state through the same round trip
+            sample = odometry_from_state(true) if model is None else model.measure(step, true)
+            expected_eta, expected_eta_dot, expected_psi_d = heading.measure(
+                sample, float(desired[j]))
+            heading.commit(expected_eta[2], expected_psi_d)
+            np.testing.assert_allclose(eta[:, j], expected_eta, rtol=1e-13, atol=1e-13)
+            np.testing.assert_allclose(eta_dot[:, j], expected_eta_dot, rtol=1e-12,
+                                       atol=1e-13)
+            assert psi_d[j] == expected_psi_d
+        turns += int(abs(eta[2, 3] - state[2, 3]) > math.pi)
+        state[:3] += 0.007 * state[3:]
+        state[3:] = rng.normal(0.0, [[0.5], [0.5], [0.3]], (3, len(scenarios)))
+    assert turns > 10  # the wild heading took whole turns
+
+
+def sensor_cases(duration_s: float) -> list[Case]:
+    """Three laws, gnss and rtk (and one perfect case in the same batch), calm and seas."""
+    rng = np.random.default_rng(9)
+    laws = ["cst", "st_tde", "ast_tde"]
+    presets = ["gnss", "rtk"]
+    cases = [Case(index, "paper", duration_s, laws[index % 3], int(rng.integers(0, 100)),
+                  sea_state=[0, 4, 6, 2, 0, 5][index],
+                  inertia_scale=float(rng.uniform(0.8, 1.2)),
+                  settings=(("scenario.sensors.preset", presets[index % 2]),))
+             for index in range(6)]
+    return [*cases, Case(6, "paper", duration_s, "st_tde", 1, sea_state=4)]
+
+
+def assert_rows_equal(batched: list[dict], scalar: list[dict]) -> None:
+    for row, expected in zip(batched, scalar, strict=True):
+        assert row.keys() == expected.keys()
+        for key, value in expected.items():
+            if key == "wall_s":
+                continue
+            if isinstance(value, float):
+                assert math.isclose(row[key], value, rel_tol=1e-9, abs_tol=1e-300), \
+                    (row["case_index"], key, row[key], value)
+            else:
+                assert row[key] == value, (row["case_index"], key)
+
+
+def test_batch_runs_through_sensor_noise_equal_the_scalar_runs_on_every_metric():
+    cases = sensor_cases(12.0)
+    batched = BatchEngine(min_batch=1).run_chunk(cases)
+    scalar = ScalarEngine().run_chunk(cases)
+    assert_rows_equal(batched, scalar)
+    calm = [row for row in scalar if row["sea_state"] is None or row["sea_state"] == 0]
+    assert calm  # noise alone moves a calm run: the rows differ from a perfect-sensor run
+    perfect = ScalarEngine().run_chunk([Case(0, "paper", 12.0, calm[0]["law"], 0,
+                                             sea_state=calm[0]["sea_state"],
+                                             inertia_scale=calm[0]["inertia_scale"])])[0]
+    assert perfect["rms_error_after_10s_x"] != calm[0]["rms_error_after_10s_x"]
+
+
+def test_batch_runs_through_sensor_noise_at_a_low_odometry_rate_equal_the_scalar_runs():
+    cases = [Case(index, "paper", 8.0, law, seed, sea_state=4, odometry_rate_hz=20,
+                  settings=(("scenario.sensors.preset", "gnss"),))
+             for index, (law, seed) in enumerate([("cst", 1), ("st_tde", 2), ("ast_tde", 3)])]
+    assert_rows_equal(BatchEngine(min_batch=1).run_chunk(cases), ScalarEngine().run_chunk(cases))
+
+
+def test_what_the_batch_core_leaves_to_the_scalar_loop_of_the_sensors():
+    assert unsupported_reason(load_scenario("paper", {"sensors": "gnss"})) is None
+    late = load_scenario("paper", {"sensors": "gnss"}, settings={"sensors.latency_steps": 3})
+    assert unsupported_reason(late) == "sensors with latency"
+    lossy = load_scenario("paper", settings={"sensors.dropout_probability": 0.01})
+    assert unsupported_reason(lossy) == "sensors with dropouts"
