@@ -62,18 +62,27 @@ def test_a_repeated_outcome_is_no_sample():
     result = paired_wilcoxon([2.0] * 10, [3.0] * 10)
     assert result["repeated"] and result["p_value"] is None and result["median"] == -1.0
     assert verdict(result) == "lower in every run (one outcome)"
-    assert paired_failures([True] * 5, [False] * 5)["p_value"] is None
+    assert paired_failures([True] * 5, [False] * 5, runs_repeat=True)["p_value"] is None
+
+
+def test_failures_alike_in_every_pair_of_different_runs_are_a_sample():
+    # Twenty seeds whose runs differ, each failing with the other law only: twenty
+    # discordant pairs for the challenger, exact two-sided p = 2 * 0.5^20.
+    result = paired_failures([False] * 20, [True] * 20, runs_repeat=False)
+    assert not result["repeated"] and result["p_value"] == pytest.approx(2 * 0.5 ** 20,
+                                                                          rel=1e-12)
+    assert result["median"] == -1.0 and verdict(result) == "supported"
 
 
 def test_mcnemar_exact_by_hand():
     # 8 discordant pairs, all against the challenger: two-sided p = 2 * 0.5^8.
     challenger = [True] * 8 + [False] * 4
     other = [False] * 8 + [False] * 4
-    result = paired_failures(challenger, other)
+    result = paired_failures(challenger, other, runs_repeat=False)
     assert result["p_value"] == pytest.approx(2 * 0.5 ** 8, rel=1e-12)
     assert result["median"] == pytest.approx(8 / 12)
     assert verdict(result) == "contradicted"
-    assert paired_failures([True, False], [True, False])["p_value"] == 1.0
+    assert paired_failures([True, False], [True, False], runs_repeat=False)["p_value"] == 1.0
 
 
 def test_quantiles_and_bootstrap_intervals():
@@ -128,6 +137,23 @@ def test_comparisons_pair_the_same_seeds():
     assert tracking["verdict"] == "supported"
     assert result["control effort"]["verdict"] == "contradicted"  # AST-TDE 1 higher at every seed
     assert result["robustness"]["verdict"] == "not shown"
+
+
+def test_a_law_failing_at_every_seed_of_a_sea_is_compared_not_called_one_outcome():
+    # CST saturated beyond the share at every seed, its runs different (the sea's seeds):
+    # ten discordant pairs, p = 2 / 1024; the same runs repeated are one outcome.
+    rows = [_row("ast_tde", seed, 1.0 + seed, 10.0) for seed in range(10)]
+    rows += [_row("cst", seed, 2.0 + seed, 9.0, saturated=0.5) for seed in range(10)]
+    robustness = {entry["claim"]: entry for entry in comparisons(
+        rows, ["sea_state"], ["seed"], ["cst", "ast_tde"], 0.1)}["robustness"]
+    assert robustness["p_value"] == pytest.approx(2 / 1024) and robustness["median"] == -1.0
+    assert robustness["verdict"] == "supported"
+    calm = [_row("ast_tde", seed, 1.0, 10.0) for seed in range(10)]
+    calm += [_row("cst", seed, 2.0, 9.0, saturated=0.5) for seed in range(10)]
+    repeated = {entry["claim"]: entry for entry in comparisons(
+        calm, ["sea_state"], ["seed"], ["cst", "ast_tde"], 0.1)}["robustness"]
+    assert repeated["p_value"] is None
+    assert repeated["verdict"] == "lower in every run (one outcome)"
 
 
 def test_list_valued_axes_make_cells():

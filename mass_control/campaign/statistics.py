@@ -99,14 +99,18 @@ def paired_wilcoxon(challenger: Sequence[float], other: Sequence[float]) -> dict
             "repeated": repeated}
 
 
-def paired_failures(challenger: Sequence[bool], other: Sequence[bool]) -> dict[str, Any]:
+def paired_failures(challenger: Sequence[bool], other: Sequence[bool],
+                    runs_repeat: bool) -> dict[str, Any]:
     """Paired failure comparison: difference of the failure rates (challenger - other) with
     its bootstrap interval, and the exact McNemar p-value (binomial test on the discordant
-    pairs; 1 when there are none; None when the outcomes repeat, as above)."""
+    pairs; 1 when there are none). ``runs_repeat``: every pair's runs are the same runs
+    (the seeds change nothing): then the pairs are one outcome, p is None. A failure flag
+    alike in every pair is no such sign (it is one bit): twenty seeds whose runs differ and
+    each fail with one law only are twenty discordant pairs."""
     a, b = np.asarray(challenger, dtype=bool), np.asarray(other, dtype=bool)
     only_challenger, only_other = int(np.sum(a & ~b)), int(np.sum(~a & b))
     discordant = only_challenger + only_other
-    repeated = len(a) > 1 and bool(np.all(a == a[0]) and np.all(b == b[0])) and discordant > 0
+    repeated = runs_repeat and len(a) > 1 and discordant > 0
     p_value = None if repeated else (1.0 if discordant == 0 else float(
         stats.binomtest(only_challenger, discordant, 0.5).pvalue))
     difference = a.astype(float) - b.astype(float)
@@ -202,10 +206,11 @@ def comparisons(rows: Sequence[Mapping[str, Any]], axes: Sequence[str],
         for other in (law for law in laws if law != CHALLENGER):
             shared = sorted(set(by_law[CHALLENGER]) & set(by_law[other]), key=repr)
             pairs = [(by_law[CHALLENGER][key], by_law[other][key]) for key in shared]
+            runs_repeat = all(pair == pairs[0] for pair in pairs)
             for claim, quantity in CLAIMS.items():
                 if quantity == "failed":
                     comparison = paired_failures([a["failed"] for a, _ in pairs],
-                                                 [b["failed"] for _, b in pairs])
+                                                 [b["failed"] for _, b in pairs], runs_repeat)
                 else:
                     both = [(a[quantity], b[quantity]) for a, b in pairs
                             if a[quantity] is not None and b[quantity] is not None]
