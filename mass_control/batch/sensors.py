@@ -55,7 +55,7 @@ class BatchSensors:
         perfect = np.asarray([model is None for model in models])
         #: Columns whose law reads the true state as the scalar loop does (None: no column).
         self.perfect = perfect if perfect.any() else None
-        self._block = np.zeros((6, len(scenarios), BLOCK_STEPS))
+        self._block = np.zeros((len(scenarios), BLOCK_STEPS, 6))  # column, step, channel
         self._block_start = -BLOCK_STEPS
         self._measured_yaw: np.ndarray | None = None
         self._desired_yaw: np.ndarray | None = None
@@ -73,8 +73,8 @@ class BatchSensors:
         while step - self._block_start >= BLOCK_STEPS:
             self._block_start += BLOCK_STEPS
             for j, source in self._sources:
-                self._block[:, j, :] = source.block(BLOCK_STEPS).T
-        return self._block[:, :, step - self._block_start]
+                self._block[j] = source.block(BLOCK_STEPS)
+        return np.ascontiguousarray(self._block[:, step - self._block_start].T)
 
     def measure(self, step: int, state: np.ndarray,
                 desired_yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
