@@ -166,8 +166,8 @@ def test_each_law_behind_its_limits_equals_the_scalar_law_sample_by_sample(law):
 
 def mixed_cases():
     """A seeded random mix: three laws, mismatch, gains, command limits, odometry rates, the
-    diverging literal preset, a sea, sensor noise with the TDE's filters, and a case the
-    batch core leaves to the scalar loop."""
+    diverging literal preset, a sea, sensor noise with a latency and with the TDE's
+    filters, and a case the batch core leaves to the scalar loop."""
     rng = np.random.default_rng(2026)
     cases = []
     for index in range(14):
@@ -187,12 +187,14 @@ def mixed_cases():
                           odometry_rate_hz=[None, 100.0][index % 2],
                           settings=tuple(settings)))
     cases.append(Case(14, "paper", 12.0, "st_tde", 1, sea_state=3))  # batched since the sea
-    cases.append(Case(15, "paper", 12.0, "ast_tde", 2,  # left to the scalar loop
+    cases.append(Case(15, "paper", 12.0, "ast_tde", 2,
                       settings=(("scenario.sensors.preset", "gnss"),
                                 ("scenario.sensors.latency_steps", 2))))
     cases.append(Case(16, "paper", 12.0, "ast_tde", 2,
                       settings=(("scenario.sensors.preset", "gnss"), ("law.tde_filter_hz", 5.0),
                                 ("law.state_filter_hz", 10.0))))
+    cases.append(Case(17, "paper", 12.0, "cst", 3, sea_state=2,  # left to the scalar loop
+                      settings=(("scenario.environment.load_interval_s", 0.0),)))
     return cases
 
 
@@ -216,10 +218,11 @@ def test_batch_engine_rows_equal_the_scalar_engine_rows_on_a_random_mix():
 
 
 def test_a_case_outside_the_batch_core_is_named_and_refused():
-    late = load_scenario("paper", {"sensors": "gnss"}, settings={"sensors.latency_steps": 1})
-    assert unsupported_reason(late) == "sensors with latency"
-    with pytest.raises(ConfigurationError, match="cannot run st_tde here: sensors with latency"):
-        run_batch([late], "st_tde", 1.0)
+    every_step = load_scenario("paper", {"sea_state": 2},
+                               settings={"environment.load_interval_s": 0.0})
+    assert unsupported_reason(every_step) == "load_interval_s 0 (the waves at every step)"
+    with pytest.raises(ConfigurationError, match="cannot run st_tde here: load_interval_s 0"):
+        run_batch([every_step], "st_tde", 1.0)
 
 
 def test_bench_prints_rates_and_refuses_bad_sizes():
@@ -246,8 +249,8 @@ def test_batches_under_min_batch_and_unsupported_cases_run_in_the_scalar_loop(mo
 
     monkeypatch.setattr("mass_control.campaign.engine.run_batch", refuse)
     cases = [Case(0, "paper", 0.5, "cst", 0),
-             Case(1, "paper", 0.5, "ast_tde", 0, settings=(("scenario.sensors.preset", "gnss"),
-                                                            ("scenario.sensors.latency_steps", 1)))]
+             Case(1, "paper", 0.5, "ast_tde", 0, sea_state=2,
+                  settings=(("scenario.environment.load_interval_s", 0.0),))]
     rows = BatchEngine(min_batch=2).run_chunk(cases)
     assert [row["case_index"] for row in rows] == [0, 1]
     assert [row["bounded"] for row in rows] == [True, True]

@@ -7,13 +7,14 @@ held between samples (U_c = J(psi) tau at each step), in a sea with the step's c
 load held too (:class:`BatchSea`: the scalar plant's ``prepare_step``, then its
 current steps after the step), the law behind its limits at the
 schedule's sample steps (the same steps for all N) on the true state with the initial whole
-turn of the yaw or, with sensors, on the odometry of :class:`BatchSensors`, the
+turn of the yaw or, with sensors, on the odometry of :class:`BatchSensors` (a column
+whose sample is lost or not yet due keeps its law's state and its held wrench), the
 metrics accumulated on the fly, and the divergence check of every sample with the scenario's
 own limits and the scalar loop's reason. A diverged scenario is frozen (its state no longer
 advances, its metrics are None); the others go on. Scenarios may differ in vessel, Coriolis
 form, mismatch, disturbance options, sea state and seed, reference, initial state, law and
-its parameters, command and divergence limits, sensor noise; they share dt, duration,
-schedule and the load interval.
+its parameters, command and divergence limits, sensors (noise, latency, dropouts); they
+share dt, duration, schedule and the load interval.
 """
 
 from __future__ import annotations
@@ -26,13 +27,13 @@ import numpy as np
 
 from mass_control.batch.controller import BatchController
 from mass_control.batch.disturbance import BatchDisturbance
-from mass_control.batch.laws import Reference
+from mass_control.batch.laws import Reference, keep
 from mass_control.batch.limits import earth_from_body
 from mass_control.batch.metrics import BatchMetrics
 from mass_control.batch.model import BatchShipModel, body_velocities
 from mass_control.batch.plant import BatchPlant
 from mass_control.batch.sea import BatchSea
-from mass_control.batch.sensors import BatchSensors, unsupported_sensors
+from mass_control.batch.sensors import BatchSensors
 from mass_control.controller.heading import initial_turn
 from mass_control.laws.parameters import LawParameters
 from mass_control.laws.registry import law_entry
@@ -68,7 +69,7 @@ def unsupported_reason(scenario: Scenario) -> str | None:
     """Why the batch core cannot run ``scenario`` (None: it can, with any law)."""
     if not scenario.environment.is_calm and scenario.environment.load_interval_s == 0.0:
         return "load_interval_s 0 (the waves at every step)"
-    return unsupported_sensors(scenario.sensors)
+    return None
 
 
 def _column_limits(scenarios: Sequence[Scenario]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -125,12 +126,13 @@ def _sum(disturbance: tuple | None, load: np.ndarray | None) -> np.ndarray | Non
 
 def _law_on_odometry(controller: BatchController, sensors: BatchSensors, stamp_ns: int,
                      step: int, state: np.ndarray, eta_true: np.ndarray,
-                     reference: Reference) -> np.ndarray:
+                     reference: Reference, held: np.ndarray) -> np.ndarray:
     """The body wrench tau (3, N) of a sample from the laws on the measured odometry and
     the desired yaw continued (:class:`BatchSensors`), as the scalar loop's
-    ``_step_on_odometry``; a perfect column's law reads ``eta_true`` (its yaw turned) and
-    the true velocity, as the scalar loop without a sensor."""
-    eta, eta_dot, psi_d = sensors.measure(step, state, reference[0][2])
+    ``_step_on_odometry``: where no sample arrived, the ``held`` wrench, the law untouched;
+    a perfect column's law reads ``eta_true`` (its yaw turned) and the true velocity, as
+    the scalar loop without a sensor."""
+    eta, eta_dot, psi_d, received = sensors.measure(step, state, reference[0][2])
     eta_d = np.broadcast_to(reference[0], eta.shape).copy()
     if sensors.perfect is not None:
         eta = np.where(sensors.perfect, eta_true, eta)
@@ -138,7 +140,8 @@ def _law_on_odometry(controller: BatchController, sensors: BatchSensors, stamp_n
         psi_d = np.where(sensors.perfect, eta_d[2], psi_d)
     eta_d[2] = psi_d
     c, s = np.cos(eta[2]), np.sin(eta[2])
-    return controller.step(stamp_ns, c, s, eta, eta_dot, (eta_d, *reference[1:]))[0]
+    tau = controller.step(stamp_ns, c, s, eta, eta_dot, (eta_d, *reference[1:]), received)[0]
+    return keep(received, tau, held)
 
 
 def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration_s: float,
@@ -181,6 +184,8 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
             stamp_ns = step * dt_ns
             t_s = stamp_to_seconds(stamp_ns)
             load = None if sea is None else sea.prepare_step(plant, t_s, state, dt_s, alive)
+            if sensors is not None:
+                sensors.record(step, state)
             if step in sample_steps:
                 reference = references.sample(t_s)
                 eta = state[:3].copy()
@@ -197,7 +202,7 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
                     trig = (c, s) if turn_free else None
                 else:
                     tau = _law_on_odometry(controller, sensors, stamp_ns, step, state, eta,
-                                           reference)
+                                           reference, tau)
                     trig = (np.cos(state[2]), np.sin(state[2]))
                     held = trig if sensors.perfect is None else (
                         np.where(sensors.perfect, c, trig[0]),

@@ -39,13 +39,16 @@ class BatchController:
             self.groups.append((None if len(laws) == 1 else index, limited))
 
     def step(self, stamp_ns: int, c: np.ndarray, s: np.ndarray, eta: np.ndarray,
-             eta_dot: np.ndarray, reference: Reference) -> tuple[np.ndarray, np.ndarray]:
-        """(tau applied, U_c = J(psi) tau), both (3, N), for the sample at ``stamp_ns``."""
+             eta_dot: np.ndarray, reference: Reference,
+             active: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(tau applied, U_c = J(psi) tau), both (3, N), for the sample at ``stamp_ns``,
+        taken by the ``active`` columns (None: all; the others' values are not to be used)."""
         if len(self.groups) == 1:
-            return self.groups[0][1].step(stamp_ns, c, s, eta, eta_dot, reference)
+            return self.groups[0][1].step(stamp_ns, c, s, eta, eta_dot, reference, active)
         tau, u_earth = np.empty((3, self.n)), np.empty((3, self.n))
         for index, limited in self.groups:
             tau[:, index], u_earth[:, index] = limited.step(
                 stamp_ns, c[index], s[index], eta[:, index], eta_dot[:, index],
-                tuple(_columns(r, index) for r in reference))
+                tuple(_columns(r, index) for r in reference),
+                None if active is None else active[index])
         return tau, u_earth

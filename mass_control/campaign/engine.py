@@ -174,8 +174,8 @@ def batches_of(members: Sequence[Any], in_sea: bool,
 
 
 class BatchEngine(ScalarEngine):
-    """The cases of a chunk that the batch core covers (a sea's loads sampled on a grid,
-    sensors without latency or dropouts: :func:`unsupported_reason`) stepped together, one
+    """The cases of a chunk that the batch core covers (a sea's loads sampled on a grid:
+    :func:`unsupported_reason`) stepped together, one
     batch per step, duration, odometry rate and load interval (laws mixed; batches in a
     sea split into ``max_sea_batch`` at most, for memory); the others, and batches of fewer
     than ``min_batch`` cases (where numpy's per-call cost makes the batch slower than the

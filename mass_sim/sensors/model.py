@@ -131,7 +131,7 @@ class SensorModel:
         self._latency = p.latency_steps
         self._ring_states: list[State | None] = [None] * (p.latency_steps + 1)
         self._ring_steps = [-1] * (p.latency_steps + 1)
-        self._losses = _losses(p, dt_s, generator(channel_sequence(sequence, "dropout")))
+        self.losses = _losses(p, dt_s, generator(channel_sequence(sequence, "dropout")))
         self.noise = SensorNoise(p, dt_s, sequence) if p.has_noise else None
         self._block_start = -BLOCK_STEPS  # blocks are drawn when a step first needs one
         self._lost: tuple[bool, ...] | list[bool] = _NEVER_LOST
@@ -188,8 +188,8 @@ class SensorModel:
 
     def _next_block(self) -> None:
         self._block_start += BLOCK_STEPS
-        if self._losses is not None:
-            self._lost = self._losses.block(BLOCK_STEPS)
+        if self.losses is not None:
+            self._lost = self.losses.block(BLOCK_STEPS)
         if self.noise is not None:
             self._noise = self.noise.block(BLOCK_STEPS).tolist()
 
