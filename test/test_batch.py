@@ -9,11 +9,10 @@ none of their arithmetic, only their parameters."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 from campaign_harness import run_campaign
+from row_equality import assert_rows_equal
 
 from mass_control.batch.closed_loop import run_batch, unsupported_reason
 from mass_control.batch.disturbance import BatchDisturbance
@@ -205,16 +204,7 @@ def test_batch_engine_rows_equal_the_scalar_engine_rows_on_a_random_mix():
     assert [row["case_index"] for row in batched] == list(range(len(cases)))
     assert not batched[7]["bounded"] and 0.0 < batched[7]["diverged_at_s"] < 12.0
     assert sum(row["saturation_share"] > 0 for row in scalar) >= 2
-    for row, expected in zip(batched, scalar, strict=True):
-        assert row.keys() == expected.keys()
-        for key, value in expected.items():
-            if key == "wall_s":
-                continue
-            if isinstance(value, float) and not isinstance(row[key], str):
-                assert row[key] is not None and math.isclose(row[key], value, rel_tol=1e-9,
-                                                               abs_tol=1e-300), key
-            else:
-                assert row[key] == value, key
+    assert_rows_equal(batched, scalar)
 
 
 def test_a_case_outside_the_batch_core_is_named_and_refused():

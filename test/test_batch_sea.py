@@ -6,10 +6,9 @@ scenario at a time), on random mixes of sea states, seeds, mismatch and laws.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
+from row_equality import assert_rows_equal
 
 from mass_control.batch.closed_loop import unsupported_reason
 from mass_control.batch.current import BatchCurrent
@@ -118,16 +117,7 @@ def test_batch_sea_runs_equal_the_scalar_runs_on_every_metric():
     batched = BatchEngine(min_batch=1).run_chunk(cases)
     scalar = ScalarEngine().run_chunk(cases)
     assert all(row["bounded"] for row in scalar)
-    for row, expected in zip(batched, scalar, strict=True):
-        assert row.keys() == expected.keys()
-        for key, value in expected.items():
-            if key == "wall_s":
-                continue
-            if isinstance(value, float):
-                assert math.isclose(row[key], value, rel_tol=1e-9, abs_tol=1e-300), \
-                    (row["case_index"], key, row[key], value)
-            else:
-                assert row[key] == value, (row["case_index"], key)
+    assert_rows_equal(batched, scalar)
 
 
 def test_what_the_batch_core_leaves_to_the_scalar_loop_in_a_sea():

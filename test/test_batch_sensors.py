@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from row_equality import assert_rows_equal
 
 from mass_control.batch.closed_loop import unsupported_reason
 from mass_control.batch.sensors import BatchSensors
@@ -96,19 +97,6 @@ def sensor_cases(duration_s: float) -> list[Case]:
                   settings=(("scenario.sensors.preset", presets[index % 2]),))
              for index in range(6)]
     return [*cases, Case(6, "paper", duration_s, "st_tde", 1, sea_state=4)]
-
-
-def assert_rows_equal(batched: list[dict], scalar: list[dict]) -> None:
-    for row, expected in zip(batched, scalar, strict=True):
-        assert row.keys() == expected.keys()
-        for key, value in expected.items():
-            if key == "wall_s":
-                continue
-            if isinstance(value, float):
-                assert math.isclose(row[key], value, rel_tol=1e-9, abs_tol=1e-300), \
-                    (row["case_index"], key, row[key], value)
-            else:
-                assert row[key] == value, (row["case_index"], key)
 
 
 def test_batch_runs_through_sensor_noise_equal_the_scalar_runs_on_every_metric():
