@@ -82,7 +82,8 @@ def bench(preset: str, law: str, sizes: Sequence[int], duration_s: float,
     scalar = scalar_rate(scenario, law, duration_s, rate_hz)
     rate = "every step" if rate_hz is None else f"{rate_hz:g} Hz"
     sea = "calm" if sea_state is None else f"sea state {sea_state}"
-    sensed = "perfect sensors" if scenario.sensors.is_perfect else f"sensors {sensors}"
+    sensed = ("perfect sensors" if scenario.sensors.is_perfect
+              else f"sensors {sensors or 'of the scenario'}")
     yield from [f"preset {preset}, law {law}, {duration_s:g} s at dt = {scenario.plant.dt_s:g} s, "
              f"odometry {rate}, {sea}, {sensed}",
              f"scalar loop (simulate_law): {scalar:,.0f} scenario-steps/s",

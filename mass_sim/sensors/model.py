@@ -201,7 +201,8 @@ class SensorNoise:
 
     def __init__(self, p: SensorParameters, dt_s: float,
                  sequence: np.random.SeedSequence) -> None:
-        rngs = {name: generator(channel_sequence(sequence, name)) for name in CHANNELS}
+        rngs = {name: generator(channel_sequence(sequence, name)) for name in CHANNELS
+                if name != "dropout"}
         position = (p.position_white_sigma_m, p.position_bias_sigma_m,
                     p.position_bias_time_constant_s, dt_s)
         heading = (math.radians(p.heading_white_sigma_deg),
