@@ -91,3 +91,24 @@ def test_headings_a_turn_apart_give_the_same_load(loads):
 def test_bad_heading_grids_are_refused(environment):
     with pytest.raises(ConfigurationError, match="heading_nodes"):
         HullLoads.from_environment(environment, heading_nodes=2)
+
+
+def test_a_hull_without_a_drift_table_has_the_same_first_order_force_and_no_drift(
+        environment, loads):
+    first_only = HullLoads.from_environment(environment, force_rao=SyntheticRao())
+    for t, x, y, psi, _, _ in STATES:
+        wave, drift, zeta, wind_speed = first_only.waves_at(t, x, y, psi)
+        expected = loads.waves_at(t, x, y, psi)
+        np.testing.assert_allclose(wave, expected[0], rtol=1e-13, atol=0.0)
+        assert drift == (0.0, 0.0, 0.0)
+        assert (zeta, wind_speed) == (expected[2], expected[3])
+
+
+def test_the_array_parts_are_the_tuple_parts_without_the_mean_wind(loads, environment):
+    out = np.empty(8)
+    for t, x, y, psi, _, _ in STATES:
+        wave, drift, zeta, wind_speed = loads.waves_at(t, x, y, psi)
+        loads.parts_into(t, x, y, psi, out)
+        assert out[:7].tolist() == [*wave, *drift, zeta]
+        assert loads.wind_mean_mps + out[7] == wind_speed
+    assert loads.wind_mean_mps == environment.wind.mean_speed_mps

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from mass_sim.environment.loads.heading_grid import PARTS
 from mass_sim.environment.loads.sampled_loads import SampledLoads, cubic_through
 from mass_sim.environment.loads.wind_loads import AIR_DENSITY_KG_M3, HALF_PI
 from mass_sim.validation import ConfigurationError
@@ -98,6 +99,8 @@ class BatchHullLoads:
         self._segment: int | None = None
         self._nodes = np.zeros((_WINDOW, _CHANNELS, len(present)))
         self._cubics = np.zeros((_CHANNELS, 4, len(present)))
+        self._parts = np.zeros((len(present), PARTS))  # one hull's kernel output per row
+        self._wind_mean = np.asarray([hull.wind_mean_mps for hull in self.hulls])
         self.evaluations = 0  # grid nodes evaluated (each: one waves_at per live scenario)
 
     def for_step(self, t_s: float, state: np.ndarray, dt_s: float,
@@ -150,9 +153,11 @@ class BatchHullLoads:
         x = (state[0] + lead_s * state[3]).tolist()
         y = (state[1] + lead_s * state[4]).tolist()
         psi = (state[2] + lead_s * state[5]).tolist()
-        node = np.zeros((_CHANNELS, len(self.hulls)))
+        parts = self._parts
+        parts.fill(0.0)
         for j in np.flatnonzero(alive).tolist():
-            first, drift, _, wind_speed = self.hulls[j].waves_at(at_s, x[j], y[j], psi[j])
-            node[:, j] = (first[0] + drift[0], first[1] + drift[1], first[2] + drift[2],
-                          wind_speed)
+            self.hulls[j].parts_into(at_s, x[j], y[j], psi[j], parts[j])
+        node = np.empty((_CHANNELS, len(self.hulls)))
+        node[:3] = (parts[:, :3] + parts[:, 3:6]).T  # tau_1 + tau_2
+        node[3] = np.where(alive, self._wind_mean + parts[:, 7], 0.0)
         return node

@@ -1,0 +1,96 @@
+"""The wave part of the hull loads on a grid of headings, compiled (numba): the coefficients
+of every component at each heading node and the kernel that sums them at one pose.
+
+beta_j = chi_j - psi depends on the heading, so the first-order coefficients
+[a_j Re F_j, -a_j Im F_j] (Fossen 2021, Eq. 10.96 in real form) and Newman's P_j, Q_j
+(:mod:`.wave_loads`) are tabulated at psi_m = 2 pi m / nodes, m = 0..nodes (the last
+repeating the first), as one (nodes + 1, components, 6 or 12) array: six first-order values
+per component, and six drift values (P surge, sway, yaw, Q surge, sway, yaw) with a drift
+table. Per call the kernel takes each component's phase theta_j once, its cosine and sine,
+and accumulates at the two nodes around psi: tau_1 = C [cos theta; sin theta] and the drift
+|sum P e^{i theta}|^2 - |sum Q e^{i theta}|^2 at each node, then interpolates both linearly
+in psi. The same loop sums the elevation and the gusts. Compiled because the sum is the
+whole cost: in numpy it needed zero-padded rows (25 MB a hull) and was bound by memory
+when the batch core cycles through many hulls (docs/performance.md).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+FIRST_ORDER_VALUES = 6  # a Re F (surge, sway, yaw), -a Im F (surge, sway, yaw)
+DRIFT_VALUES = 6  # P (surge, sway, yaw), Q (surge, sway, yaw)
+PARTS = 8  # tau_1 (3), tau_2 (3), zeta, gust
+_TWO_PI = 2.0 * math.pi
+
+
+def tabulate(first_order: np.ndarray | None, drift: np.ndarray | None, components: int,
+             nodes: int) -> np.ndarray:
+    """The (nodes + 1, 6 or 12, components) coefficient array from the first-order
+    coefficients per heading (nodes + 1, 3, 2 components) and the drift's [P; Q] per heading
+    (nodes + 1, 6, components), each None when absent (zero load)."""
+    values = FIRST_ORDER_VALUES + (0 if drift is None else DRIFT_VALUES)
+    table = np.zeros((nodes + 1, values, components))
+    if first_order is not None:
+        table[:, :3] = first_order[:, :, :components]
+        table[:, 3:FIRST_ORDER_VALUES] = first_order[:, :, components:]
+    if drift is not None:
+        table[:, FIRST_ORDER_VALUES:] = drift
+    return table
+
+
+@numba.njit(cache=True, nogil=True, fastmath={"reassoc", "contract"})
+def _dot(row: np.ndarray, values: np.ndarray) -> float:
+    """sum row * values, vectorised (the sum's order is the compiler's, fixed per build)."""
+    total = 0.0
+    for j in range(values.shape[0]):
+        total += row[j] * values[j]
+    return total
+
+
+@numba.njit(cache=True, nogil=True)
+def wave_parts(t_s: float, x_m: float, y_m: float, psi_rad: float, wave_rows: np.ndarray,
+               amplitude_m: np.ndarray, gust_rows: np.ndarray, gust_amplitude_mps: np.ndarray,
+               table: np.ndarray, out: np.ndarray) -> None:
+    """Write (tau_1 surge, sway, yaw, tau_2 surge, sway, yaw [N, N, N m, FRD], zeta [m],
+    gust [m/s]) into ``out`` (8,) at time ``t_s`` [s], body origin (``x_m``, ``y_m``) [m, NED]
+    and heading ``psi_rad``: rows are (omega, -k_north, -k_east, phi) per wave and gust
+    harmonic, ``table`` the coefficients of :func:`tabulate`."""
+    nodes = table.shape[0] - 1
+    position = (psi_rad % _TWO_PI) * (nodes / _TWO_PI)
+    m = min(int(position), nodes - 1)  # psi % 2 pi may round up to 2 pi
+    w = position - m
+    v = 1.0 - w
+    n = wave_rows.shape[0]
+    cosines = np.empty(n)
+    sines = np.empty(n)
+    for j in range(n):
+        theta = (wave_rows[j, 0] * t_s + wave_rows[j, 1] * x_m + wave_rows[j, 2] * y_m
+                 + wave_rows[j, 3])  # theta_j = omega t - k_j . (x, y) + phi_j
+        cosines[j] = math.cos(theta)
+        sines[j] = math.sin(theta)
+    gust_cosines = np.empty(gust_rows.shape[0])
+    for k in range(gust_rows.shape[0]):
+        gust_cosines[k] = math.cos(gust_rows[k, 0] * t_s + gust_rows[k, 1] * x_m
+                                   + gust_rows[k, 2] * y_m + gust_rows[k, 3])
+    with_drift = table.shape[1] > FIRST_ORDER_VALUES
+    low, high = table[m], table[m + 1]
+    for d in range(3):
+        # tau_1 = sum a (Re F cos theta - Im F sin theta), at both nodes
+        first_low = _dot(low[d], cosines) + _dot(low[3 + d], sines)
+        first_high = _dot(high[d], cosines) + _dot(high[3 + d], sines)
+        out[d] = v * first_low + w * first_high
+        out[3 + d] = 0.0
+        if with_drift:
+            p, q = FIRST_ORDER_VALUES + d, FIRST_ORDER_VALUES + 3 + d
+            # |sum P e^{i theta}|^2 - |sum Q e^{i theta}|^2 at each node (Newman 1974)
+            drift_low = (_dot(low[p], cosines) ** 2 - _dot(low[q], cosines) ** 2
+                         + _dot(low[p], sines) ** 2 - _dot(low[q], sines) ** 2)
+            drift_high = (_dot(high[p], cosines) ** 2 - _dot(high[q], cosines) ** 2
+                          + _dot(high[p], sines) ** 2 - _dot(high[q], sines) ** 2)
+            out[3 + d] = v * drift_low + w * drift_high
+    out[6] = _dot(amplitude_m, cosines)  # zeta = sum a cos(theta), Eq. 10.83
+    out[7] = _dot(gust_amplitude_mps, gust_cosines)
