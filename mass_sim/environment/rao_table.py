@@ -20,7 +20,8 @@ Interpolation: bilinear, linear in omega and periodic linear in beta, of the com
 and imaginary parts, so the phase never has to be unwrapped) or of the drift. Outside the
 computed band [omega_min, omega_max] the loads are zero: the table says nothing there, and a
 later integration must know that components outside it carry no load (the paper's vessel:
-1..20 rad/s). The tables are read once per run, so nothing here is tuned for speed.
+1..20 rad/s). The interpolation is compiled: each hull's heading grid looks the tables up
+at 360 headings for every wave component, once per run.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ import math
 from pathlib import Path
 from typing import Self
 
+import numba
 import numpy as np
 
 from mass_sim.validation import ConfigurationError
@@ -114,18 +116,34 @@ class _WaveLoadTable:
                                           np.asarray(beta_rad, dtype=float))
         if not (np.all(np.isfinite(omega)) and np.all(np.isfinite(beta))):
             raise ValueError(f"{self.source}: omega_rad_s and beta_rad must be finite")
-        grid_omega, grid_beta = self.omega_rad_s, self._beta_closed
-        i = np.clip(np.searchsorted(grid_omega, omega, side="right") - 1, 0, len(grid_omega) - 2)
-        t = (omega - grid_omega[i]) / (grid_omega[i + 1] - grid_omega[i])
-        wrapped = grid_beta[0] + np.mod(beta - grid_beta[0], _PERIOD)
-        j = np.clip(np.searchsorted(grid_beta, wrapped, side="right") - 1, 0, len(grid_beta) - 2)
+        closed = self._values_closed
+        parts = closed.view(float) if np.iscomplexobj(closed) else closed  # (re, im) per dof
+        out = np.empty((omega.size, parts.shape[2]))
+        _bilinear(self.omega_rad_s, self._beta_closed, parts, omega.ravel(), beta.ravel(), out)
+        values = out.view(complex) if np.iscomplexobj(closed) else out
+        return values.reshape((*omega.shape, len(DOFS)))
+
+
+@numba.njit(cache=True, nogil=True)
+def _bilinear(grid_omega: np.ndarray, grid_beta: np.ndarray, values: np.ndarray,
+              omega: np.ndarray, beta: np.ndarray, out: np.ndarray) -> None:
+    """out[p] = the bilinear interpolant of ``values`` (omega, closed beta, k) at (omega[p],
+    beta[p]): linear in omega, periodic linear in beta, zero outside the omega band (compiled:
+    a hull's heading grid needs some 10^5 look-ups per run)."""
+    last_omega, last_beta = grid_omega.shape[0] - 2, grid_beta.shape[0] - 2
+    for p in range(omega.shape[0]):
+        w = omega[p]
+        if not (grid_omega[0] <= w <= grid_omega[-1]):
+            out[p, :] = 0.0
+            continue
+        i = min(max(np.searchsorted(grid_omega, w, side="right") - 1, 0), last_omega)
+        t = (w - grid_omega[i]) / (grid_omega[i + 1] - grid_omega[i])
+        wrapped = grid_beta[0] + (beta[p] - grid_beta[0]) % _PERIOD
+        j = min(max(np.searchsorted(grid_beta, wrapped, side="right") - 1, 0), last_beta)
         s = (wrapped - grid_beta[j]) / (grid_beta[j + 1] - grid_beta[j])
-        v = self._values_closed
-        t, s = t[..., None], s[..., None]
-        result = ((1.0 - t) * ((1.0 - s) * v[i, j] + s * v[i, j + 1])
-                  + t * ((1.0 - s) * v[i + 1, j] + s * v[i + 1, j + 1]))
-        inside = (omega >= grid_omega[0]) & (omega <= grid_omega[-1])
-        return np.where(inside[..., None], result, 0.0)
+        for k in range(values.shape[2]):
+            out[p, k] = ((1.0 - t) * ((1.0 - s) * values[i, j, k] + s * values[i, j + 1, k])
+                         + t * ((1.0 - s) * values[i + 1, j, k] + s * values[i + 1, j + 1, k]))
 
 
 class RaoTable(_WaveLoadTable):
