@@ -32,8 +32,9 @@ from mass_sim.validation import ConfigurationError
 AXES = ("x", "y", "psi")
 MIN_BATCH = 16  # BatchEngine: smaller batches run faster in the scalar loop (bench)
 # BatchEngine: scenarios in a sea per batch at most. Each holds its hull's wave and drift
-# coefficients on 360 headings, 25 MB at 200 components and 100 gusts (HullLoads).
-MAX_SEA_BATCH = 128
+# coefficients on 360 headings, 7 MB at 200 components (HullLoads): a batch of 256 peaks at
+# 2.1 GB (docs/performance.md).
+MAX_SEA_BATCH = 256
 VECTOR_SUFFIXES = {"_x": 0, "_y": 1, "_psi": 2}
 
 
