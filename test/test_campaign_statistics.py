@@ -44,22 +44,22 @@ def test_wilcoxon_exact_p_value_by_hand():
     # Differences -1, 2..10: ranks 1..10, W- = 1. Of the 2^10 sign patterns, those with
     # W- <= 1 are {} and {1}: exact two-sided p = 2 * 2 / 1024.
     differences = [-1.0, *range(2, 11)]
-    result = paired_wilcoxon(np.array(differences) + 3.0, [3.0] * 10)
+    result = paired_wilcoxon(np.array(differences) + 3.0, [3.0] * 10, runs_repeat=False)
     assert result["p_value"] == pytest.approx(4 / 1024, rel=1e-12)
     assert result["median"] == pytest.approx(5.5)
     assert result["pairs"] == 10
     # Zeros are dropped: the same p with two zero differences added; none left: p = 1.
     with_zeros = [0.0, *differences, 0.0]
-    assert paired_wilcoxon(with_zeros, [0.0] * 12)["p_value"] == pytest.approx(4 / 1024)
-    assert paired_wilcoxon([1.0, 2.0, 3.0], [1.0, 2.0, 3.0])["p_value"] == 1.0
+    assert paired_wilcoxon(with_zeros, [0.0] * 12, False)["p_value"] == pytest.approx(4 / 1024)
+    assert paired_wilcoxon([1.0, 2.0, 3.0], [1.0, 2.0, 3.0], False)["p_value"] == 1.0
     # All ten of one sign: p = 2 / 1024.
-    assert paired_wilcoxon([-float(i) for i in range(1, 11)], [0.0] * 10)["p_value"] == \
+    assert paired_wilcoxon([-float(i) for i in range(1, 11)], [0.0] * 10, False)["p_value"] == \
         pytest.approx(2 / 1024)
 
 
 def test_a_repeated_outcome_is_no_sample():
     # Ten seeds that change nothing (calm water): one outcome ten times, no p-value.
-    result = paired_wilcoxon([2.0] * 10, [3.0] * 10)
+    result = paired_wilcoxon([2.0] * 10, [3.0] * 10, runs_repeat=True)
     assert result["repeated"] and result["p_value"] is None and result["median"] == -1.0
     assert verdict(result) == "lower in every run (one outcome)"
     assert paired_failures([True] * 5, [False] * 5, runs_repeat=True)["p_value"] is None
@@ -154,6 +154,21 @@ def test_a_law_failing_at_every_seed_of_a_sea_is_compared_not_called_one_outcome
         calm, ["sea_state"], ["seed"], ["cst", "ast_tde"], 0.1)}["robustness"]
     assert repeated["p_value"] is None
     assert repeated["verdict"] == "lower in every run (one outcome)"
+
+
+def test_a_quantity_alike_in_every_pair_of_different_runs_is_a_sample():
+    # AST-TDE settles at 5 s at every seed, CST never (counted at 30 s), the runs different
+    # (their errors): ten pairs of -25 s, exact two-sided p = 2 / 1024, not one outcome.
+    rows = [{**_row("ast_tde", seed, 1.0 + seed, 10.0), "settling_time_s_y": 5.0}
+            for seed in range(10)]
+    rows += [_row("cst", seed, 2.0 + seed, 9.0) for seed in range(10)]
+    transient = {entry["claim"]: entry for entry in comparisons(
+        rows, ["sea_state"], ["seed"], ["cst", "ast_tde"], 0.1)}["transient"]
+    assert transient["median"] == -25.0 and not transient["repeated"]
+    assert transient["p_value"] == pytest.approx(2 / 1024)
+    assert transient["verdict"] == "supported"
+    assert paired_wilcoxon([5.0] * 10, [30.0] * 10, runs_repeat=False)["p_value"] == \
+        pytest.approx(2 / 1024)
 
 
 def test_list_valued_axes_make_cells():

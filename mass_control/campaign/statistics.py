@@ -80,18 +80,21 @@ def _quantile(q: float) -> Callable[..., Any]:
     return statistic
 
 
-def paired_wilcoxon(challenger: Sequence[float], other: Sequence[float]) -> dict[str, Any]:
+def paired_wilcoxon(challenger: Sequence[float], other: Sequence[float],
+                    runs_repeat: bool) -> dict[str, Any]:
     """Median of the paired differences challenger - other with its bootstrap interval and
     the two-sided Wilcoxon signed-rank p-value (exact for small samples; zero differences
-    dropped; p = 1 when all are zero). When neither law's value changes from pair to pair
-    (the seeds change nothing, e.g. in calm water) the pairs are one outcome repeated, not
-    a sample: p is None and ``repeated`` is True."""
+    dropped; p = 1 when all are zero). ``runs_repeat``: every pair's runs are the same runs
+    (the seeds change nothing, e.g. in calm water): then the pairs are one outcome
+    repeated, not a sample, and a difference gets no p-value (``repeated``). A quantity
+    alike in every pair of different runs (a settling time at the same sample, say) is a
+    sample: its runs differ, so each pair is evidence."""
     a, b = np.asarray(challenger, dtype=float), np.asarray(other, dtype=float)
     sample = a - b
     if not len(sample):
         return {"pairs": 0, "median": None, "ci": None, "p_value": None, "repeated": False}
-    repeated = len(sample) > 1 and bool(np.all(a == a[0]) and np.all(b == b[0]))
     nonzero = sample[sample != 0.0]
+    repeated = runs_repeat and len(sample) > 1 and len(nonzero) > 0
     p_value = None if repeated else (1.0 if not len(nonzero) else
                                      float(stats.wilcoxon(nonzero).pvalue))
     return {"pairs": len(sample), "median": float(np.median(sample)),
@@ -214,7 +217,8 @@ def comparisons(rows: Sequence[Mapping[str, Any]], axes: Sequence[str],
                 else:
                     both = [(a[quantity], b[quantity]) for a, b in pairs
                             if a[quantity] is not None and b[quantity] is not None]
-                    comparison = paired_wilcoxon([a for a, _ in both], [b for _, b in both])
+                    comparison = paired_wilcoxon([a for a, _ in both], [b for _, b in both],
+                                                 runs_repeat)
                 result.append({"cell": dict(zip(axes, cell)), "claim": claim,
                                "quantity": quantity, "against": other, **comparison,
                                "verdict": verdict(comparison)})
