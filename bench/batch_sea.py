@@ -1,14 +1,15 @@
 """What a sea costs the batch core, per scenario-step: the whole batch, its set-up, and the
-wave part (one ``HullLoads.waves_at`` per scenario at every node of the load grid).
+wave part (one ``HullLoads.parts_into`` per scenario at every node of the load grid).
 
     python -m bench.batch_sea [--sizes 16,64,128] [--duration 10] [--sea-state 4]
 
 For each N: N scenarios of preset ``paper`` in the sea state, seeds 0..N-1, AST-TDE at
 every step. Printed: the batch's scenario-steps/s with and without its set-up (building each
-scenario's sea: ``BatchSea``, timed on its own), and ``waves_at`` in microseconds per call
-on one hull and cycling through the N hulls (their coefficient rows out of cache), times
-the nodes per step, against the run's microseconds per scenario-step. Calm water at the same
-N for comparison. Wall time, one run each: the figures move with other load.
+scenario's sea: ``BatchSea``, timed on its own), and ``parts_into`` (the compiled wave part
+the batch calls) in microseconds per call on one hull and cycling through the N hulls (their
+coefficients out of cache), times the nodes per step, against the run's microseconds per
+scenario-step. Calm water at the same N for comparison. The kernels are loaded before the
+first figure. Wall time, one run each: the figures move with other load.
 """
 
 from __future__ import annotations
@@ -16,11 +17,13 @@ from __future__ import annotations
 import argparse
 import time
 
+import numpy as np
+
 from mass_control.batch.closed_loop import run_batch
 from mass_control.batch.sea import BatchSea
 from mass_control.scenario import Scenario, load_scenario
 
-CALLS = 20  # waves_at calls per hull per measurement
+CALLS = 20  # parts_into calls per hull per measurement
 
 
 def scenarios(n: int, sea_state: int | None) -> list[Scenario]:
@@ -29,13 +32,14 @@ def scenarios(n: int, sea_state: int | None) -> list[Scenario]:
                           {"sea_state": sea_state, "seed": seed}) for seed in range(n)]
 
 
-def waves_at_us(hulls: list, cycled: bool) -> float:
-    """Microseconds per ``waves_at`` call: on the first hull only, or cycling through all."""
+def parts_us(hulls: list, cycled: bool) -> float:
+    """Microseconds per ``parts_into`` call: on the first hull only, or cycling through all."""
     used = hulls if cycled else [hulls[0]] * len(hulls)
+    out = np.empty((len(used), 8))
     started = time.perf_counter()
     for k in range(CALLS):
-        for hull in used:
-            hull.waves_at(0.1 * k, 1.0, 2.0, 0.3 + 0.01 * k)
+        for j, hull in enumerate(used):
+            hull.parts_into(0.1 * k, 1.0, 2.0, 0.3 + 0.01 * k, out[j])
     return (time.perf_counter() - started) / (CALLS * len(used)) * 1e6
 
 
@@ -50,7 +54,7 @@ def main() -> None:
     steps = round(args.duration / 0.001)
     print(f"AST-TDE, preset paper, {args.duration:g} s, sea state {args.sea_state}")
     print("N | calm scenario-steps/s | sea scenario-steps/s (with set-up) | set-up s | "
-          "sea us/scenario-step (run only) | waves_at us one hull | cycling N hulls | "
+          "sea us/scenario-step (run only) | parts_into us one hull | cycling N hulls | "
           "nodes per step | wave part us/scenario-step")
     for n in sizes:
         calm = scenarios(n, None)
@@ -61,9 +65,10 @@ def main() -> None:
         started = time.perf_counter()
         built = BatchSea([sc.plant for sc in sea])
         setup_s = time.perf_counter() - started
-        one, cycling = waves_at_us(built.loads.hulls, False), waves_at_us(built.loads.hulls, True)
+        parts_us(built.loads.hulls[:1], False)  # the compiled kernels load once a process
+        one, cycling = parts_us(built.loads.hulls, False), parts_us(built.loads.hulls, True)
         nodes_per_step = 0.001 / built.loads.interval_s
-        del built  # 25 MB a scenario: not twice at once
+        del built  # 7 MB a scenario: not twice at once
         started = time.perf_counter()
         run_batch(sea, "ast_tde", args.duration)
         wall_s = time.perf_counter() - started

@@ -26,6 +26,7 @@ from mass_control.simulate import simulate_law
 
 TARGET_RATE = 2_000_000  # scenario-steps/s end to end (issue 11), 100x the scalar loop
 INERTIA_RANGE = (0.7, 1.3)
+WARM_UP_S = 0.05  # a short run first: loading the compiled wave kernels costs ~0.2 s once
 
 
 def spread(scenario: Scenario, n: int) -> list[Scenario]:
@@ -79,6 +80,7 @@ def bench(preset: str, law: str, sizes: Sequence[int], duration_s: float,
     """The report's lines, each as soon as measured: the scalar rate, then per size the
     batch rate and its ratio to the scalar one; ``sensors``: a preset for every run."""
     scenario = load_scenario(preset, {"sea_state": sea_state, "sensors": sensors})
+    scalar_rate(scenario, law, WARM_UP_S, rate_hz)  # the compiled kernels load once a process
     scalar = scalar_rate(scenario, law, duration_s, rate_hz)
     rate = "every step" if rate_hz is None else f"{rate_hz:g} Hz"
     sea = "calm" if sea_state is None else f"sea state {sea_state}"

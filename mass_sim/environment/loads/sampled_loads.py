@@ -3,7 +3,7 @@
 U_env = J(psi) (tau_1 + tau_2 + tau_wind) varies at the waves' encounter frequencies and
 the gusts', below about 20 Hz at 1:70 for a vessel at 1 m/s (the highest components of sea
 state 2 meet it at 120 rad/s), while a plant step is 1 ms; evaluating :class:`HullLoads`'
-wave part (200 components, 100 gusts) at every step costs about 15 us. So the wave part
+wave part (200 components, 100 gusts) at every step costs about 9 us. So the wave part
 (tau_1 + tau_2 and the wind speed, which depend on time and pose only) is evaluated on a grid
 t_n = n Delta and interpolated; the wind load, which depends on the hull's velocity, is
 evaluated at every step from the interpolated wind speed (a vessel's velocity changes
