@@ -147,3 +147,12 @@ def test_cli_report_of_a_directory_without_a_campaign_is_exit_2(tmp_path):
     assert result.stderr.strip().splitlines() == [
         f"campaign: error: {tmp_path} holds no finished campaign (campaign.json and "
         "results.parquet)"]
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "config/campaigns").glob("*.yaml")),
+                         ids=lambda path: path.stem)
+def test_every_shipped_campaign_loads_and_its_first_cases_validate(path):
+    spec = load_spec(path)
+    cases = campaign_cases(spec)
+    assert spec.name and len(cases) > 0
+    check_spec(spec, ScalarEngine())  # the probe cases build their scenarios and laws
