@@ -3,8 +3,9 @@ sampled_loads.SampledLoads`), stepped together: U_env = J(psi) (tau_1 + tau_2 + 
 earth frame (NED) [N, N, N m], held over each plant step.
 
 The wave part (tau_1 + tau_2 and the wind speed) is each scenario's own
-:meth:`HullLoads.waves_at`, called at the grid nodes t_n = n Delta (every ``interval_s``, the
-same for all: the stencil moves at the same steps) at the pose predicted from the step's
+:meth:`HullLoads.waves_at` in its array form (``parts_into``), called at the grid nodes
+t_n = n Delta (every ``interval_s``, the same for all: the stencil moves at the same steps)
+at the pose predicted from the step's
 state at constant velocity; the 4-point Lagrange cubic through the nodes n - 2 .. n + 1
 (Abramowitz and Stegun 1964, sec. 25.2, in power form: :func:`cubic_through`) and its Horner
 evaluation, the wind load of Blendermann (1994) on the relative wind (Fossen 2021 sec. 10.1,
@@ -101,7 +102,7 @@ class BatchHullLoads:
         self._cubics = np.zeros((_CHANNELS, 4, len(present)))
         self._parts = np.zeros((len(present), PARTS))  # one hull's kernel output per row
         self._wind_mean = np.asarray([hull.wind_mean_mps for hull in self.hulls])
-        self.evaluations = 0  # grid nodes evaluated (each: one waves_at per live scenario)
+        self.evaluations = 0  # grid nodes evaluated (each: one parts_into per live scenario)
 
     def for_step(self, t_s: float, state: np.ndarray, dt_s: float,
                  alive: np.ndarray) -> np.ndarray:

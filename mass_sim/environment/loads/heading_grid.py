@@ -4,14 +4,14 @@ of every component at each heading node and the kernel that sums them at one pos
 beta_j = chi_j - psi depends on the heading, so the first-order coefficients
 [a_j Re F_j, -a_j Im F_j] (Fossen 2021, Eq. 10.96 in real form) and Newman's P_j, Q_j
 (:mod:`.wave_loads`) are tabulated at psi_m = 2 pi m / nodes, m = 0..nodes (the last
-repeating the first), as one (nodes + 1, components, 6 or 12) array: six first-order values
-per component, and six drift values (P surge, sway, yaw, Q surge, sway, yaw) with a drift
-table. Per call the kernel takes each component's phase theta_j once, its cosine and sine,
-and accumulates at the two nodes around psi: tau_1 = C [cos theta; sin theta] and the drift
-|sum P e^{i theta}|^2 - |sum Q e^{i theta}|^2 at each node, then interpolates both linearly
-in psi. The same loop sums the elevation and the gusts. Compiled because the sum is the
-whole cost: in numpy it needed zero-padded rows (25 MB a hull) and was bound by memory
-when the batch core cycles through many hulls (docs/performance.md).
+repeating the first), as one (nodes + 1, 6 or 12, components) array: six first-order rows
+(a Re F, -a Im F per dof) and, with a drift table, six drift rows (P surge, sway, yaw, Q
+surge, sway, yaw). Per call the kernel takes each component's phase theta_j once, its
+cosine and sine, then at the two nodes around psi the sums tau_1 = C [cos theta; sin theta]
+and the drift |sum P e^{i theta}|^2 - |sum Q e^{i theta}|^2, each interpolated linearly in
+psi, and the elevation and the gusts. Compiled because these sums are the whole cost: in
+numpy they needed zero-padded rows (25 MB a hull) and were bound by memory when the batch
+core cycles through many hulls (docs/performance.md).
 """
 
 from __future__ import annotations
