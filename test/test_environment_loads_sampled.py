@@ -1,6 +1,7 @@
 """SampledLoads: the wave part of U_env on a time grid, interpolated to each step.
 
-Expected values are independent of the interpolation: a cubic it must reproduce, the
+Expected values are independent of the interpolation: the cubic through the hull's own
+nodes fitted by numpy, a cubic the power form must reproduce, the
 Lagrange remainder bound computed from the realised components' amplitudes and encounter
 frequencies, the load evaluated at every step along the same closed-loop states, and the
 count of nodes a run needs.
@@ -17,10 +18,14 @@ from bench.sampled_loads import ComparedLoads
 from mass_control.offline.closed_loop import run_closed_loop
 from mass_control.scenario import load_scenario
 from mass_sim.environment.loads.hull_loads import HullLoads
-from mass_sim.environment.loads.sampled_loads import DEFAULT_INTERVAL_S, SampledLoads
+from mass_sim.environment.loads.sampled_loads import (
+    DEFAULT_INTERVAL_S,
+    SampledLoads,
+    cubic_through,
+)
 from mass_sim.environment.loads.wave_loads import first_order_coefficients
 from mass_sim.environment.settings import EnvironmentSettings
-from mass_sim.kinematics import body_from_earth
+from mass_sim.kinematics import body_from_earth, earth_from_body
 from mass_sim.validation import ConfigurationError
 
 DT_S = 0.001
@@ -29,33 +34,49 @@ DT_S = 0.001
 REMAINDER = 2.5 * 1.5 * 0.5 * 0.5 / 24.0
 
 
-class CubicSea:
-    """A stand-in for HullLoads whose wave part is a cubic in time (and the wind speed too),
-    and whose wind load is the wind speed along x: what an exact-for-cubics rule returns."""
+def test_the_cubic_through_four_values_of_a_cubic_is_that_cubic():
+    def cubic(p):
+        return 1.5 - 0.7 * p + 0.3 * p**2 - 0.05 * p**3
 
-    @staticmethod
-    def cubic(t_s: float) -> float:
-        return 1.5 - 0.7 * t_s + 0.3 * t_s**2 - 0.05 * t_s**3
-
-    def waves_at(self, t_s, x_m, y_m, psi_rad):
-        c = self.cubic(t_s)
-        return (c, 2.0 * c, -c), (0.5 * c, 0.0, 0.0), 0.0, 3.0 * c
-
-    def wind_at(self, u_mps, v_mps, psi_rad, wind_speed_mps):
-        return (wind_speed_mps, 0.0, 0.0)
+    assert cubic_through(*(cubic(p) for p in (-2.0, -1.0, 0.0, 1.0))) == pytest.approx(
+        (1.5, -0.7, 0.3, -0.05), abs=1e-14)
+    columns = np.array([[1.0, -3.0], [0.5, 2.0], [0.0, 4.0], [-1.0, 8.0]])  # two cubics
+    expected = np.polynomial.polynomial.polyfit([-2.0, -1.0, 0.0, 1.0], columns, 3)
+    np.testing.assert_allclose(np.array(cubic_through(*columns)), expected, atol=1e-13)
 
 
-def test_a_cubic_load_is_reproduced_at_every_step():
-    sampled = SampledLoads(CubicSea(), 0.005)
-    state = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # heading 0: the earth frame is the body frame
-    worst = 0.0
-    for step in range(3000):
+def test_a_step_is_the_lagrange_cubic_through_the_nodes_plus_the_wind_on_its_speed():
+    """Along a turning, moving state at constant velocities (so a node's predicted pose is
+    the same from whichever step first needs it), each step's load equals the expected
+    value built from the hull's own evaluations: the nodes t_n = n Delta, n - 2 .. n + 1
+    around the step's midpoint at the pose of the motion at t_n, the cubic through
+    them (numpy's least-squares fit of degree 3, exact on 4 points), the wind load on the
+    interpolated wind speed at the midpoint heading, turned by J(psi)."""
+    scenario = load_scenario("paper", {"sea_state": 4, "seed": 5})
+    hull_loads: HullLoads = scenario.plant.build_plant().loads.loads
+    sampled = SampledLoads(hull_loads)
+    delta = DEFAULT_INTERVAL_S
+    for step in range(40):
         t_s = step * DT_S
-        c = CubicSea.cubic(t_s + 0.5 * DT_S)
-        expected = (c + 0.5 * c + 3.0 * c, 2.0 * c, -c)
+        state = (1.0 + 0.4 * t_s, -0.5 + 0.1 * t_s, 0.2 + 0.3 * t_s, 0.4, 0.1, 0.3)
         got = sampled.for_step(t_s, state, DT_S)
-        worst = max(worst, *(abs(g - e) for g, e in zip(got, expected, strict=True)))
-    assert worst < 1e-12
+        mid_s = t_s + 0.5 * DT_S
+        n = math.floor(mid_s / delta)
+        nodes = []
+        for k in range(n - 2, n + 2):
+            at_s = k * delta
+            wave, drift, _, speed = hull_loads.waves_at(
+                at_s, 1.0 + 0.4 * at_s, -0.5 + 0.1 * at_s, 0.2 + 0.3 * at_s)
+            nodes.append([wave[0] + drift[0], wave[1] + drift[1], wave[2] + drift[2], speed])
+        fit = np.polynomial.polynomial.polyfit([-2.0, -1.0, 0.0, 1.0], np.array(nodes), 3)
+        at = np.polynomial.polynomial.polyval(mid_s / delta - n, fit)
+        psi_mid = state[2] + 0.5 * DT_S * state[5]
+        u, v, _ = body_from_earth(state[2], state[3:])
+        wind = hull_loads.wind_at(u, v, psi_mid, at[3])
+        expected = earth_from_body(psi_mid, tuple(at[:3] + np.array(wind)))
+        scale = max(abs(value) for value in expected)
+        assert got == pytest.approx(expected, abs=1e-11 * scale)
+    assert any(abs(value) > 0.0 for value in hull_loads.wind_at(0.4, 0.1, 0.3, 2.0))
 
 
 def test_interval_zero_is_the_midpoint_evaluation_bit_for_bit():

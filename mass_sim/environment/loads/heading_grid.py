@@ -51,31 +51,46 @@ def _dot(row: np.ndarray, values: np.ndarray) -> float:
     return total
 
 
+def harmonic_rows(wave_rows: np.ndarray, wave_amplitude_m: np.ndarray, gust_rows: np.ndarray,
+                  gust_amplitude_mps: np.ndarray) -> np.ndarray:
+    """The (waves + gusts, 5) array :func:`wave_parts` reads: per harmonic (omega, -k_north,
+    -k_east, phi, amplitude), the wave components first, then the gusts."""
+    waves = np.column_stack([wave_rows, wave_amplitude_m])
+    gusts = np.column_stack([gust_rows, gust_amplitude_mps])
+    return np.ascontiguousarray(np.concatenate([waves.reshape(-1, 5), gusts.reshape(-1, 5)]),
+                                dtype=float)
+
+
 @numba.njit(cache=True, nogil=True)
-def wave_parts(t_s: float, x_m: float, y_m: float, psi_rad: float, wave_rows: np.ndarray,
-               amplitude_m: np.ndarray, gust_rows: np.ndarray, gust_amplitude_mps: np.ndarray,
+def wave_parts(t_s: float, x_m: float, y_m: float, psi_rad: float, harmonics: np.ndarray,
                table: np.ndarray, out: np.ndarray) -> None:
     """Write (tau_1 surge, sway, yaw, tau_2 surge, sway, yaw [N, N, N m, FRD], zeta [m],
     gust [m/s]) into ``out`` (8,) at time ``t_s`` [s], body origin (``x_m``, ``y_m``) [m, NED]
-    and heading ``psi_rad``: rows are (omega, -k_north, -k_east, phi) per wave and gust
-    harmonic, ``table`` the coefficients of :func:`tabulate`."""
+    and heading ``psi_rad``: ``harmonics`` as :func:`harmonic_rows` (the first
+    ``table.shape[2]`` rows the wave components), ``table`` the coefficients of
+    :func:`tabulate`."""
     nodes = table.shape[0] - 1
     position = (psi_rad % _TWO_PI) * (nodes / _TWO_PI)
     m = min(int(position), nodes - 1)  # psi % 2 pi may round up to 2 pi
     w = position - m
     v = 1.0 - w
-    n = wave_rows.shape[0]
+    n = table.shape[2]
     cosines = np.empty(n)
     sines = np.empty(n)
+    amplitude = np.empty(n)
     for j in range(n):
-        theta = (wave_rows[j, 0] * t_s + wave_rows[j, 1] * x_m + wave_rows[j, 2] * y_m
-                 + wave_rows[j, 3])  # theta_j = omega t - k_j . (x, y) + phi_j
+        theta = (harmonics[j, 0] * t_s + harmonics[j, 1] * x_m + harmonics[j, 2] * y_m
+                 + harmonics[j, 3])  # theta_j = omega t - k_j . (x, y) + phi_j
         cosines[j] = math.cos(theta)
         sines[j] = math.sin(theta)
-    gust_cosines = np.empty(gust_rows.shape[0])
-    for k in range(gust_rows.shape[0]):
-        gust_cosines[k] = math.cos(gust_rows[k, 0] * t_s + gust_rows[k, 1] * x_m
-                                   + gust_rows[k, 2] * y_m + gust_rows[k, 3])
+        amplitude[j] = harmonics[j, 4]
+    gusts = harmonics.shape[0] - n
+    gust_cosines = np.empty(gusts)
+    gust_amplitude = np.empty(gusts)
+    for k in range(gusts):
+        row = harmonics[n + k]
+        gust_cosines[k] = math.cos(row[0] * t_s + row[1] * x_m + row[2] * y_m + row[3])
+        gust_amplitude[k] = row[4]
     with_drift = table.shape[1] > FIRST_ORDER_VALUES
     low, high = table[m], table[m + 1]
     for d in range(3):
@@ -92,5 +107,5 @@ def wave_parts(t_s: float, x_m: float, y_m: float, psi_rad: float, wave_rows: np
             drift_high = (_dot(high[p], cosines) ** 2 - _dot(high[q], cosines) ** 2
                           + _dot(high[p], sines) ** 2 - _dot(high[q], sines) ** 2)
             out[3 + d] = v * drift_low + w * drift_high
-    out[6] = _dot(amplitude_m, cosines)  # zeta = sum a cos(theta), Eq. 10.83
-    out[7] = _dot(gust_amplitude_mps, gust_cosines)
+    out[6] = _dot(amplitude, cosines)  # zeta = sum a cos(theta), Eq. 10.83
+    out[7] = _dot(gust_amplitude, gust_cosines)

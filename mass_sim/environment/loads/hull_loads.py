@@ -23,10 +23,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from mass_sim.environment.directions import going_to
-from mass_sim.environment.loads.heading_grid import PARTS, tabulate, wave_parts
+from mass_sim.environment.loads.heading_grid import PARTS, harmonic_rows, tabulate, wave_parts
 from mass_sim.environment.loads.tables import TWO_PI, DriftTable, ForceRaoTable
 from mass_sim.environment.loads.wave_loads import drift_coefficients, first_order_coefficients
-from mass_sim.environment.loads.wind_loads import Windage, wind_force_body
+from mass_sim.environment.loads.wind_loads import WINDAGE_VALUES, Windage, wind_force_body
 from mass_sim.environment.realization import Environment
 from mass_sim.environment.waves import WaveField
 from mass_sim.environment.wind import WindField
@@ -80,14 +80,15 @@ class HullLoads:
             first_order_coefficients(waves, force_rao, nodes_psi)
         newman = None if drift is None or not n else drift_coefficients(waves, drift, nodes_psi)
         self._table = tabulate(first_order, newman, n, heading_nodes)
-        self._wave_rows = np.ascontiguousarray(waves.harmonics.rows)
-        self._amplitude = np.ascontiguousarray(waves.amplitude_m)
-        self._gust_rows = np.ascontiguousarray(wind.harmonics.rows)
-        self._gust_amplitude = np.ascontiguousarray(wind.amplitude_mps, dtype=float)
+        self._harmonics = harmonic_rows(waves.harmonics.rows, waves.amplitude_m,
+                                        wind.harmonics.rows, wind.amplitude_mps)
         self._parts = np.empty(PARTS)
         self._windage = windage
         self._wind_mean_mps = wind.mean_speed_mps
         self._wind_to_rad = going_to(wind.direction_from_rad)
+        self._wind = np.concatenate([
+            [self._wind_mean_mps, self._wind_to_rad, float(windage is not None)],
+            np.zeros(WINDAGE_VALUES) if windage is None else windage.values])
         self.components = n
         self.gusts = gusts
 
@@ -124,8 +125,15 @@ class HullLoads:
                    out: np.ndarray) -> None:
         """The same parts as :meth:`waves_at`, written into ``out`` (8,) as tau_1, tau_2,
         zeta and the gust alone (without the mean wind speed): for callers that keep arrays."""
-        wave_parts(t_s, x_m, y_m, psi_rad, self._wave_rows, self._amplitude, self._gust_rows,
-                   self._gust_amplitude, self._table, out)
+        wave_parts(t_s, x_m, y_m, psi_rad, self._harmonics, self._table, out)
+
+    @property
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """What the compiled per-step load (:mod:`.sampled_loads`) reads: the harmonics
+        (:func:`harmonic_rows`), the heading-grid table (:func:`tabulate`) and the wind
+        (mean speed [m/s], direction TO [rad], 1 with windage or 0, then
+        :attr:`Windage.values`)."""
+        return self._harmonics, self._table, self._wind
 
     @property
     def wind_mean_mps(self) -> float:

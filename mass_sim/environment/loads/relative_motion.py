@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 
+import numba
+
 from mass_sim.kinematics import Vec3
 
 
@@ -26,6 +28,7 @@ def relative_velocity(nu: Vec3, psi_rad: float, current_speed_mps: float,
     return (nu[0] - u_c, nu[1] - v_c, nu[2])
 
 
+@numba.njit(cache=True, nogil=True)
 def relative_wind(u_mps: float, v_mps: float, psi_rad: float, wind_speed_mps: float,
                   wind_direction_to_rad: float) -> tuple[float, float]:
     """(V_rw [m/s], gamma_rw [rad]): the relative wind speed and its angle of attack.

@@ -17,12 +17,19 @@ s_L is the longitudinal position of the centroid of A_L, forward of the main sec
 (midships) positive: in a beam wind C_N = (s_L / L_oa) CD_t, the moment of the side force
 acting at s_L, and the centre of effort moves to the windward end as the wind turns ahead
 (the -0.18 (gamma - pi/2) term).
+
+Compiled (numba), so that the plant's per-step load (:mod:`.sampled_loads`) calls it
+without the interpreter; :class:`Windage` hands the kernels its numbers as one array
+(:attr:`Windage.values`).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+import numba
+import numpy as np
 
 from mass_sim.environment.loads.relative_motion import relative_wind
 from mass_sim.environment.scaling import FroudeScale
@@ -103,22 +110,23 @@ class Windage:
                        scale.length(self.length_overall_m), scale.length(self.lateral_centroid_m),
                        self.coefficients)
 
+    @property
+    def values(self) -> np.ndarray:
+        """A_F, A_L, L_oa, s_L and CD_t, CD_l,AF(0), CD_l,AF(pi), delta as one array, in
+        the order the compiled kernels read (:data:`WINDAGE_VALUES` long)."""
+        c = self.coefficients
+        return np.array([self.frontal_area_m2, self.lateral_area_m2, self.length_overall_m,
+                         self.lateral_centroid_m, c.cd_t, c.cd_l_af_0, c.cd_l_af_pi, c.delta])
+
+
+# The order of Windage.values, as the kernels read it.
+_FRONTAL, _LATERAL, _LENGTH, _CENTROID, _CD_T, _CD_L_AF_0, _CD_L_AF_PI, _DELTA = range(8)
+WINDAGE_VALUES = 8
+
 
 def wind_coefficients(gamma_rw: float, windage: Windage) -> Vec3:
     """(C_X, C_Y, C_N) of Blendermann (1994) at the angle of attack ``gamma_rw`` [rad]."""
-    c = windage.coefficients
-    angle = abs(gamma_rw)  # the formulas are for [0, pi]; starboard is their mirror
-    cd_l_af = c.cd_l_af_0 if angle <= HALF_PI else c.cd_l_af_pi
-    cd_l = cd_l_af * windage.frontal_area_m2 / windage.lateral_area_m2  # CD_l = CD_l,AF A_F/A_L
-    sin_2g = math.sin(2.0 * angle)
-    den = 1.0 - 0.5 * c.delta * (1.0 - cd_l / c.cd_t) * sin_2g * sin_2g
-    cx = -cd_l_af * math.cos(angle) / den  # C_X = -CD_l,AF cos(gamma) / den
-    cy = c.cd_t * math.sin(angle) / den  # C_Y = CD_t sin(gamma) / den
-    cn = (windage.lateral_centroid_m / windage.length_overall_m
-          - 0.18 * (angle - HALF_PI)) * cy  # C_N = (s_L/L_oa - 0.18 (gamma - pi/2)) C_Y
-    if gamma_rw < 0.0:
-        return (cx, -cy, -cn)
-    return (cx, cy, cn)
+    return coefficients_of(gamma_rw, windage.values)
 
 
 def wind_force_body(u_mps: float, v_mps: float, psi_rad: float, wind_speed_mps: float,
@@ -129,8 +137,33 @@ def wind_force_body(u_mps: float, v_mps: float, psi_rad: float, wind_speed_mps: 
     velocities ``u_mps``, ``v_mps`` over ground and heading ``psi_rad`` in a wind of
     ``wind_speed_mps`` blowing TO ``wind_direction_to_rad`` (NED).
     """
+    return force_of(u_mps, v_mps, psi_rad, wind_speed_mps, wind_direction_to_rad,
+                    windage.values)
+
+
+@numba.njit(cache=True, nogil=True)
+def coefficients_of(gamma_rw: float, values: np.ndarray) -> Vec3:
+    """:func:`wind_coefficients` of the windage ``values`` (:attr:`Windage.values`)."""
+    angle = abs(gamma_rw)  # the formulas are for [0, pi]; starboard is their mirror
+    cd_l_af = values[_CD_L_AF_0] if angle <= HALF_PI else values[_CD_L_AF_PI]
+    cd_l = cd_l_af * values[_FRONTAL] / values[_LATERAL]  # CD_l = CD_l,AF A_F/A_L
+    sin_2g = math.sin(2.0 * angle)
+    den = 1.0 - 0.5 * values[_DELTA] * (1.0 - cd_l / values[_CD_T]) * sin_2g * sin_2g
+    cx = -cd_l_af * math.cos(angle) / den  # C_X = -CD_l,AF cos(gamma) / den
+    cy = values[_CD_T] * math.sin(angle) / den  # C_Y = CD_t sin(gamma) / den
+    cn = (values[_CENTROID] / values[_LENGTH]
+          - 0.18 * (angle - HALF_PI)) * cy  # C_N = (s_L/L_oa - 0.18 (gamma - pi/2)) C_Y
+    if gamma_rw < 0.0:
+        return (cx, -cy, -cn)
+    return (cx, cy, cn)
+
+
+@numba.njit(cache=True, nogil=True)
+def force_of(u_mps: float, v_mps: float, psi_rad: float, wind_speed_mps: float,
+             wind_direction_to_rad: float, values: np.ndarray) -> Vec3:
+    """:func:`wind_force_body` of the windage ``values`` (:attr:`Windage.values`)."""
     speed, gamma = relative_wind(u_mps, v_mps, psi_rad, wind_speed_mps, wind_direction_to_rad)
-    cx, cy, cn = wind_coefficients(gamma, windage)
+    cx, cy, cn = coefficients_of(gamma, values)
     q = 0.5 * AIR_DENSITY_KG_M3 * speed * speed  # q = rho_a V_rw^2 / 2
-    side = q * windage.lateral_area_m2
-    return (q * cx * windage.frontal_area_m2, side * cy, side * cn * windage.length_overall_m)
+    side = q * values[_LATERAL]
+    return (q * cx * values[_FRONTAL], side * cy, side * cn * values[_LENGTH])
