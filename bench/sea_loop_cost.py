@@ -5,8 +5,10 @@
 ``simulate_law`` of the ``paper`` scenario (logging, divergence checks, everything), calm
 with perfect sensors, then sea state 4 with one more part switched on per row: the current
 alone (``environment.loads: []``), the first-order waves, the slow drift, the wind, and then
-the ``gnss`` and the ``rtk`` sensor model; one more row evaluates the whole sea's wave part
-at every step (``load_interval_s: 0``) instead of on its 5 ms grid. CPU time of the process
+the ``gnss`` and the ``rtk`` sensor model; one row runs the sensor path with a noise so
+small (1e-12 m/s on the surge velocity alone) that the law behaves as with perfect sensors,
+which is what the path itself costs; one more row evaluates the whole sea's wave part at
+every step (``load_interval_s: 0``) instead of on its 5 ms grid. CPU time of the process
 per step, the minimum over the repeats, the rows run in turn in every repeat (so all meet
 the same load from other work); the building of the plant (tables, heading grid) is outside
 the timing. The last column is the excess over calm against the 10 us budget of issue 10.
@@ -34,13 +36,18 @@ ROWS = [
     ("+ wind (the whole sea)", {"sea_state": 4}, SEA),
     ("+ gnss sensors", {"sea_state": 4, "sensors": "gnss"}, SEA),
     ("the whole sea + rtk sensors", {"sea_state": 4, "sensors": "rtk"}, SEA),
+    ("the whole sea + the sensor path alone", {"sea_state": 4}, SEA, None,
+     {"surge_sigma_mps": 1e-12}),
     ("the whole sea, wave part at every step", {"sea_state": 4}, SEA, 0.0),
 ]
 
 
-def _scenario(overrides: dict, loads: list[str] | None,
-              interval_s: float | None = None) -> Scenario:
+def _scenario(overrides: dict, loads: list[str] | None, interval_s: float | None = None,
+              sensors: dict | None = None) -> Scenario:
     scenario = load_scenario("paper", overrides)
+    if sensors is not None:
+        scenario = dataclasses.replace(scenario,
+                                       sensors=dataclasses.replace(scenario.sensors, **sensors))
     if loads is None:
         return scenario
     environment = dataclasses.replace(scenario.plant.environment, loads=tuple(loads))

@@ -1,5 +1,5 @@
 """The ship side of mass_control: the 3-DOF MASS model, its disturbances and integrator.
 
-Everything in this package is pure Python/numpy (no ROS import), so the same numbers come
-out of an offline simulation, a unit test and the ``plant`` node.
+Everything in this package is Python, numpy and numba kernels (no ROS import), so the same
+numbers come out of an offline simulation, a unit test and the ``plant`` node.
 """

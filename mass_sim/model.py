@@ -10,12 +10,16 @@ Two forms of the same equations live here:
 - scalar fast paths (:meth:`ShipModel.nominal_forces`, ``inertia_times``, ``acceleration``)
   used in the 1 kHz loops. They use M(eta) = J M_sym J^T, C eta_dot = J M_sym dJ^T/dt eta_dot
   and D eta_dot = J D_b nu, with nu = J^T eta_dot; the tests check them against the matrices.
+  ``nominal_forces`` and ``acceleration`` are compiled (numba: :func:`nominal_forces_of`,
+  :func:`acceleration_of` on :attr:`ShipModel.parameters`), so that the plant's RK4 step
+  (:mod:`mass_sim.plant`) runs without the interpreter; the methods call them.
 """
 
 from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from mass_sim.kinematics import Vec3
@@ -23,6 +27,11 @@ from mass_sim.validation import one_of
 from mass_sim.vessel import VesselParameters
 
 CORIOLIS_FORMS = ("derived", "printed")
+# The layout of ShipModel.parameters, as the compiled paths read it.
+_M11, _M22, _M23, _M33, _INV_M11, _INV_22, _INV_23, _INV_33 = range(8)
+_D11, _D22, _D23, _D32, _D33 = 8, 11, 14, 17, 20  # three coefficients each (Eq. 30)
+_PRINTED = 23  # 1.0: the printed Coriolis entry (1, 2)
+PARAMETERS = 24
 
 
 class ShipModel:
@@ -38,22 +47,17 @@ class ShipModel:
         self._printed = coriolis == "printed"
         determinant = vessel.m22 * vessel.m33 - vessel.m23 * vessel.m23
         # Inverse of M_sym = [[m11, 0, 0], [0, m22, m23], [0, m23, m33]].
-        self._inv_m11 = 1.0 / vessel.m11
-        self._inv_22 = vessel.m33 / determinant
-        self._inv_23 = -vessel.m23 / determinant
-        self._inv_33 = vessel.m22 / determinant
+        self.parameters = np.array([
+            vessel.m11, vessel.m22, vessel.m23, vessel.m33, 1.0 / vessel.m11,
+            vessel.m33 / determinant, -vessel.m23 / determinant, vessel.m22 / determinant,
+            *vessel.d11, *vessel.d22, *vessel.d23, *vessel.d32, *vessel.d33,
+            float(self._printed)])
+        """M_sym, its inverse, Eq. 30's coefficients and the Coriolis form, for the
+        compiled paths (:data:`PARAMETERS` doubles)."""
 
     def damping_coefficients(self, u: float, v: float, r: float) -> tuple[float, ...]:
         """(d11, d22, d23, d32, d33) of Eq. 30 at the body velocities u, v [m/s], r [rad/s]."""
-        p = self.vessel
-        au, av, ar = abs(u), abs(v), abs(r)
-        return (
-            p.d11[0] + p.d11[1] * au + p.d11[2] * u * u,
-            p.d22[0] + p.d22[1] * av + p.d22[2] * ar,
-            p.d23[0] + p.d23[1] * av + p.d23[2] * ar,
-            p.d32[0] + p.d32[1] * av + p.d32[2] * ar,
-            p.d33[0] + p.d33[1] * av + p.d33[2] * ar,
-        )
+        return damping_coefficients_of(self.parameters, u, v, r)
 
     # --- Eq. 3 as matrices --------------------------------------------------------------
 
@@ -102,26 +106,11 @@ class ShipModel:
         sec. 10.3, relative motion in an irrotational current; the Coriolis term keeps nu, since
         this model does not split rigid-body from added mass: docs/decisions.md).
         """
-        p = self.vessel
-        c, s = math.cos(psi), math.sin(psi)
-        xd, yd, r = eta_dot
-        u = c * xd + s * yd
-        v = -s * xd + c * yd
         if current_earth is None:
-            u_r, v_r = u, v
-        else:
-            u_r = u - (c * current_earth[0] + s * current_earth[1])
-            v_r = v - (-s * current_earth[0] + c * current_earth[1])
-        d11, d22, d23, d32, d33 = self.damping_coefficients(u_r, v_r, r)
-        # Body frame: M_sym (dJ^T/dt eta_dot) = M_sym (r v, -r u, 0), plus D_b nu_r.
-        bx = p.m11 * r * v + d11 * u_r
-        by = -p.m22 * r * u + d22 * v_r + d23 * r
-        bn = -p.m23 * r * u + d32 * v_r + d33 * r
-        fx = c * bx - s * by
-        fy = s * bx + c * by
-        if self._printed:
-            fx -= 2.0 * r * (p.m11 * c * c + p.m22 * s * s) * yd
-        return (fx, fy, bn)
+            return nominal_forces_of(self.parameters, psi, eta_dot[0], eta_dot[1], eta_dot[2],
+                                     0.0, 0.0, False)
+        return nominal_forces_of(self.parameters, psi, eta_dot[0], eta_dot[1], eta_dot[2],
+                                 current_earth[0], current_earth[1], True)
 
     def inertia_times(self, psi: float, a: Vec3) -> Vec3:
         """M(eta) @ a = J M_sym J^T a, for an earth-frame acceleration-like vector ``a``."""
@@ -141,13 +130,67 @@ class ShipModel:
         ``force`` is the earth-frame sum U_c + U_d [N, N m]; ``current_earth``: see
         :meth:`nominal_forces`.
         """
-        nx, ny, nn = self.nominal_forces(psi, eta_dot, current_earth)
-        c, s = math.cos(psi), math.sin(psi)
-        gx, gy, gn = force[0] - nx, force[1] - ny, force[2] - nn
-        # M(eta)^-1 = J M_sym^-1 J^T.
-        bx = c * gx + s * gy
-        by = -s * gx + c * gy
-        ab_x = self._inv_m11 * bx
-        ab_y = self._inv_22 * by + self._inv_23 * gn
-        ab_n = self._inv_23 * by + self._inv_33 * gn
-        return (c * ab_x - s * ab_y, s * ab_x + c * ab_y, ab_n)
+        with_current = current_earth is not None
+        north, east = (current_earth[0], current_earth[1]) if with_current else (0.0, 0.0)
+        return acceleration_of(self.parameters, psi, eta_dot[0], eta_dot[1], eta_dot[2],
+                               force[0], force[1], force[2], north, east, with_current)
+
+
+_compiled = numba.njit(cache=True, nogil=True)
+
+
+@_compiled
+def damping_coefficients_of(p: np.ndarray, u: float, v: float, r: float) -> tuple[float, ...]:
+    """(d11, d22, d23, d32, d33) of Eq. 30 for :attr:`ShipModel.parameters` ``p``."""
+    au, av, ar = abs(u), abs(v), abs(r)
+    return (
+        p[_D11] + p[_D11 + 1] * au + p[_D11 + 2] * u * u,
+        p[_D22] + p[_D22 + 1] * av + p[_D22 + 2] * ar,
+        p[_D23] + p[_D23 + 1] * av + p[_D23 + 2] * ar,
+        p[_D32] + p[_D32 + 1] * av + p[_D32 + 2] * ar,
+        p[_D33] + p[_D33 + 1] * av + p[_D33 + 2] * ar,
+    )
+
+
+@_compiled
+def nominal_forces_of(p: np.ndarray, psi: float, xd: float, yd: float, r: float,
+                      current_north: float, current_east: float, with_current: bool) -> Vec3:
+    """:meth:`ShipModel.nominal_forces` for :attr:`ShipModel.parameters` ``p``: earth
+    velocities (``xd``, ``yd``, ``r``), the current (north, east) [m/s] where
+    ``with_current``."""
+    c, s = math.cos(psi), math.sin(psi)
+    u = c * xd + s * yd
+    v = -s * xd + c * yd
+    if with_current:
+        u_r = u - (c * current_north + s * current_east)
+        v_r = v - (-s * current_north + c * current_east)
+    else:
+        u_r, v_r = u, v
+    d11, d22, d23, d32, d33 = damping_coefficients_of(p, u_r, v_r, r)
+    # Body frame: M_sym (dJ^T/dt eta_dot) = M_sym (r v, -r u, 0), plus D_b nu_r.
+    bx = p[_M11] * r * v + d11 * u_r
+    by = -p[_M22] * r * u + d22 * v_r + d23 * r
+    bn = -p[_M23] * r * u + d32 * v_r + d33 * r
+    fx = c * bx - s * by
+    fy = s * bx + c * by
+    if p[_PRINTED] != 0.0:
+        fx -= 2.0 * r * (p[_M11] * c * c + p[_M22] * s * s) * yd
+    return (fx, fy, bn)
+
+
+@_compiled
+def acceleration_of(p: np.ndarray, psi: float, xd: float, yd: float, r: float, force_x: float,
+                    force_y: float, force_n: float, current_north: float, current_east: float,
+                    with_current: bool) -> Vec3:
+    """:meth:`ShipModel.acceleration` for :attr:`ShipModel.parameters` ``p``."""
+    nx, ny, nn = nominal_forces_of(p, psi, xd, yd, r, current_north, current_east,
+                                   with_current)
+    c, s = math.cos(psi), math.sin(psi)
+    gx, gy, gn = force_x - nx, force_y - ny, force_n - nn
+    # M(eta)^-1 = J M_sym^-1 J^T.
+    bx = c * gx + s * gy
+    by = -s * gx + c * gy
+    ab_x = p[_INV_M11] * bx
+    ab_y = p[_INV_22] * by + p[_INV_23] * gn
+    ab_n = p[_INV_23] * by + p[_INV_33] * gn
+    return (c * ab_x - s * ab_y, s * ab_x + c * ab_y, ab_n)

@@ -10,6 +10,11 @@ force (:meth:`ShipModel.nominal_forces`), and the environmental load on the hull
 A step is :meth:`prepare_step` (the held current and load of the step, from the state at
 its start) then :meth:`advance` (RK4 with them held; the current's process steps once);
 :meth:`step` does both. Callers that log or publish the load call the two themselves.
+
+The RK4 step is compiled (numba: :func:`advance_of`, the stages of
+:func:`mass_sim.integrator.rk4_step` in the same order, on the model's and the
+disturbance's parameter arrays), so a step costs the interpreter one call; the test checks
+it against ``rk4_step`` on :meth:`Plant.derivative` bit for bit.
 """
 
 from __future__ import annotations
@@ -18,13 +23,16 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from mass_sim.disturbance import Disturbance
+import numba
+import numpy as np
+
+from mass_sim.disturbance import Disturbance, force_of
 from mass_sim.environment.directions import going_to
 from mass_sim.environment.loads.sampled_loads import SampledLoads
 from mass_sim.environment.realization import Environment
-from mass_sim.integrator import State, rk4_step
+from mass_sim.integrator import State
 from mass_sim.kinematics import Vec3
-from mass_sim.model import ShipModel
+from mass_sim.model import ShipModel, acceleration_of
 
 ZERO: Vec3 = (0.0, 0.0, 0.0)
 
@@ -64,12 +72,10 @@ class Plant:
     def acceleration(self, t_s: float, state: State, u_earth: Sequence[float]) -> Vec3:
         """eta_ddot [m/s^2, rad/s^2] at time ``t_s`` with the command ``u_earth`` applied
         (and the step's held current and load)."""
-        psi = state[2]
-        eta_dot = (state[3], state[4], state[5])
-        d_x, d_y, d_n = self.disturbance.force_earth(t_s, psi, eta_dot)
-        e_x, e_y, e_n = self.load_earth
-        force = (u_earth[0] + d_x + e_x, u_earth[1] + d_y + e_y, u_earth[2] + d_n + e_n)
-        return self.model.acceleration(psi, eta_dot, force, self.current_earth)
+        current = self.current_earth
+        return acceleration_at(self.model.parameters, self.disturbance.parameters, t_s,
+                               state[2], state[3], state[4], state[5], u_earth[0], u_earth[1],
+                               u_earth[2], self.load_earth, *_current(current))
 
     def derivative(self, t_s: float, state: State, u_earth: Sequence[float]) -> State:
         """d/dt of the 6-state."""
@@ -114,7 +120,9 @@ class Plant:
         """The state at ``t_s + dt_s`` with ``u_earth`` and the prepared inputs held; then
         the current's process steps once, so every path that steps the plant once per dt
         (offline, the plant node) sees the same current sequence under the same seed."""
-        following = rk4_step(self.derivative, t_s, state, u_earth, dt_s)
+        following = advance_of(self.model.parameters, self.disturbance.parameters, t_s,
+                               tuple(state), (u_earth[0], u_earth[1], u_earth[2]),
+                               self.load_earth, *_current(self.current_earth), dt_s)
         if self.environment is not None:
             self.environment.current.step()
         return following
@@ -123,3 +131,66 @@ class Plant:
         """:meth:`prepare_step` then :meth:`advance`."""
         self.prepare_step(t_s, state, dt_s)
         return self.advance(t_s, state, u_earth, dt_s)
+
+
+def _current(current_earth: Vec3 | None) -> tuple[float, float, bool]:
+    """(north, east [m/s], present) of a held current (None: calm water)."""
+    if current_earth is None:
+        return 0.0, 0.0, False
+    return current_earth[0], current_earth[1], True
+
+
+_compiled = numba.njit(cache=True, nogil=True)
+
+
+@_compiled
+def acceleration_at(model: np.ndarray, disturbance: np.ndarray, t_s: float, psi: float,
+                    xd: float, yd: float, r: float, u_x: float, u_y: float, u_n: float,
+                    load: Vec3, current_north: float, current_east: float,
+                    with_current: bool) -> Vec3:
+    """:meth:`Plant.acceleration` on the parameter arrays of the model
+    (:attr:`ShipModel.parameters`) and the disturbance (:attr:`Disturbance.parameters`)."""
+    d_x, d_y, d_n = force_of(disturbance, t_s, psi, xd, yd, r)
+    return acceleration_of(model, psi, xd, yd, r, u_x + d_x + load[0], u_y + d_y + load[1],
+                           u_n + d_n + load[2], current_north, current_east, with_current)
+
+
+@_compiled
+def advance_of(model: np.ndarray, disturbance: np.ndarray, t_s: float, state: State,
+               u_earth: Vec3, load: Vec3, current_north: float, current_east: float,
+               with_current: bool, dt_s: float) -> State:
+    """:meth:`Plant.advance`'s RK4 step from ``t_s`` [s] by ``dt_s`` [s]: the stages and
+    sums of :func:`mass_sim.integrator.rk4_step` in its order, ``u_earth``, ``load`` and the
+    current held."""
+    half = 0.5 * dt_s
+    u_x, u_y, u_n = u_earth
+    x0, y0, p0, xd0, yd0, r0 = state
+    a1 = acceleration_at(model, disturbance, t_s, p0, xd0, yd0, r0, u_x, u_y, u_n, load,
+                         current_north, current_east, with_current)
+    k1 = (xd0, yd0, r0, a1[0], a1[1], a1[2])
+    s2 = _moved(state, half, k1)
+    a2 = acceleration_at(model, disturbance, t_s + half, s2[2], s2[3], s2[4], s2[5], u_x,
+                         u_y, u_n, load, current_north, current_east, with_current)
+    k2 = (s2[3], s2[4], s2[5], a2[0], a2[1], a2[2])
+    s3 = _moved(state, half, k2)
+    a3 = acceleration_at(model, disturbance, t_s + half, s3[2], s3[3], s3[4], s3[5], u_x,
+                         u_y, u_n, load, current_north, current_east, with_current)
+    k3 = (s3[3], s3[4], s3[5], a3[0], a3[1], a3[2])
+    s4 = _moved(state, dt_s, k3)
+    a4 = acceleration_at(model, disturbance, t_s + dt_s, s4[2], s4[3], s4[4], s4[5], u_x,
+                         u_y, u_n, load, current_north, current_east, with_current)
+    k4 = (s4[3], s4[4], s4[5], a4[0], a4[1], a4[2])
+    sixth = dt_s / 6.0
+    return (x0 + sixth * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
+            y0 + sixth * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]),
+            p0 + sixth * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2]),
+            xd0 + sixth * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]),
+            yd0 + sixth * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]),
+            r0 + sixth * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5]))
+
+
+@_compiled
+def _moved(state: State, h: float, k: State) -> State:
+    """state + h k, the 6-state of an RK4 stage."""
+    return (state[0] + h * k[0], state[1] + h * k[1], state[2] + h * k[2],
+            state[3] + h * k[3], state[4] + h * k[4], state[5] + h * k[5])

@@ -10,9 +10,10 @@ import pytest
 
 from mass_sim.config_files import config_file, load_yaml_mapping
 from mass_sim.disturbance import NoDisturbance, PaperDisturbance
+from mass_sim.integrator import rk4_step
 from mass_sim.kinematics import earth_from_body
 from mass_sim.model import ShipModel
-from mass_sim.plant import Plant
+from mass_sim.plant import ZERO, Plant
 from mass_sim.scenario import plant_scenario_from_mapping
 from mass_sim.validation import ConfigurationError
 from mass_sim.vessel import VesselParameters
@@ -253,6 +254,39 @@ def test_plant_derivative_evaluates_the_disturbance_at_the_stage_time(paper_vess
     expected = ShipModel(paper_vessel).acceleration(0.0, (0.0, 0.0, 0.0), (0.01, 0.01, 0.01))
     # Same computation path: round-off only.
     assert at_peak[3:] == pytest.approx(expected, abs=1e-15)
+
+
+@pytest.mark.parametrize("coriolis", ["derived", "printed"])
+@pytest.mark.parametrize("disturbance", ["none", "paper", "paper_literal_body"])
+def test_the_compiled_step_is_rk4_on_the_derivative_bit_for_bit(paper_vessel, coriolis,
+                                                               disturbance):
+    """Plant.advance (compiled) against the generic rk4_step on Plant.derivative, on random
+    states, commands, held loads and currents, with a mismatched vessel: every bit."""
+    vessel = paper_vessel.scaled(1.3, 0.7)
+    kinds = {"none": NoDisturbance(), "paper": PaperDisturbance(vessel, False),
+             "paper_literal_body": PaperDisturbance(vessel, True, "body")}
+    plant = Plant(ShipModel(vessel, coriolis), kinds[disturbance])
+    rng = np.random.default_rng(7)
+    for trial in range(200):
+        state = tuple(rng.normal(0.0, [5.0, 5.0, 3.0, 1.0, 1.0, 0.5]).tolist())
+        u_earth = tuple(rng.normal(0.0, [30.0, 30.0, 20.0]).tolist())
+        plant.load_earth = tuple(rng.normal(0.0, 2.0, 3).tolist()) if trial % 2 else ZERO
+        plant.current_earth = (*rng.normal(0.0, 0.2, 2).tolist(), 0.0) if trial % 3 else None
+        t_s = float(rng.uniform(0.0, 100.0))
+        assert plant.advance(t_s, state, u_earth, 1e-3) == rk4_step(
+            plant.derivative, t_s, state, u_earth, 1e-3)
+
+
+def test_the_compiled_derivative_is_the_python_sum_of_its_forces(paper_vessel):
+    """Plant.acceleration (compiled) is ShipModel.acceleration of U_c + U_d + U_env."""
+    disturbance = PaperDisturbance(paper_vessel, True)
+    plant = Plant(ShipModel(paper_vessel), disturbance)
+    plant.load_earth, plant.current_earth = (0.5, -0.2, 0.1), (0.1, 0.05, 0.0)
+    state, u_c, t_s = (1.0, 2.0, -0.4, 0.7, -0.2, 0.1), (10.0, -4.0, 2.0), 3.3
+    d = disturbance.force_earth(t_s, state[2], state[3:])
+    force = tuple(u + e + w for u, e, w in zip(u_c, d, plant.load_earth, strict=True))
+    assert plant.acceleration(t_s, state, u_c) == ShipModel(paper_vessel).acceleration(
+        state[2], state[3:], force, plant.current_earth)
 
 
 def _rotate(alpha, vector):
