@@ -54,6 +54,10 @@ class ShipModel:
             float(self._printed)])
         """M_sym, its inverse, Eq. 30's coefficients and the Coriolis form, for the
         compiled paths (:data:`PARAMETERS` doubles)."""
+        # Load the compiled paths now (about 0.2 s once a process, from numba's cache), so
+        # that no sample of a realtime controller pays it.
+        self.nominal_forces(0.0, (0.0, 0.0, 0.0))
+        self.acceleration(0.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
 
     def damping_coefficients(self, u: float, v: float, r: float) -> tuple[float, ...]:
         """(d11, d22, d23, d32, d33) of Eq. 30 at the body velocities u, v [m/s], r [rad/s]."""

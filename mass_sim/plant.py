@@ -68,6 +68,10 @@ class Plant:
         self.loads = loads
         self.current_earth: Vec3 | None = None  # the water's velocity (north, east, 0) [m/s]
         self.load_earth: Vec3 = ZERO  # U_env held over the step [N, N, N m]
+        # Load the compiled step now (about 0.2 s once a process, from numba's cache), so
+        # that no step of a realtime run pays it.
+        advance_of(model.parameters, disturbance.parameters, 0.0, (0.0,) * 6, ZERO, ZERO, 0.0,
+                   0.0, False, 1e-3)
 
     def acceleration(self, t_s: float, state: State, u_earth: Sequence[float]) -> Vec3:
         """eta_ddot [m/s^2, rad/s^2] at time ``t_s`` with the command ``u_earth`` applied

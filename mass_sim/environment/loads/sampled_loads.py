@@ -73,6 +73,10 @@ class SampledLoads:
         self.interval_s = finite_float(interval_s, "load_interval_s", minimum=0.0)
         self._memory = np.zeros(MEMORY)
         self._harmonics, self._table, self._wind = loads.arrays
+        # Load the compiled step now (once a process, from numba's cache) on a scratch
+        # stencil, so that no step of a realtime run pays it.
+        load_of_step(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1e-3, self.interval_s, np.zeros(MEMORY),
+                     self._harmonics, self._table, self._wind)
 
     @property
     def evaluations(self) -> int:
