@@ -3,11 +3,18 @@
 Odometry carries the earth-frame pose (x, y, yaw quaternion) and the BODY velocities
 (u, v, r); the wrench carries the body-frame force tau = J(psi)^T U_c. These functions are
 what the plant, a vessel bridge and the controller compute on either side of the messages.
+
+The noisy sample's fields and the controller's round trip are also compiled (numba) from the
+kinematics helpers' own source: :func:`noisy_pose` is both halves in one call, what the
+offline loop does where the plant node publishes a message and the controller reads it, with
+the same operations, so the two paths give the same bits.
 """
 
 from __future__ import annotations
 
 from typing import NamedTuple
+
+import numba
 
 from mass_sim.integrator import State
 from mass_sim.kinematics import (
@@ -55,10 +62,51 @@ def odometry_from_state(state: State) -> OdometrySample:
 def measurement_from_odometry(sample: OdometrySample,
                               previous_yaw: float | None) -> tuple[Vec3, Vec3]:
     """(eta, eta_dot) for a law: yaw unwrapped against ``previous_yaw`` (None: first sample)."""
-    yaw = quaternion_to_yaw((sample.qx, sample.qy, sample.qz, sample.qw))
-    psi = yaw if previous_yaw is None else unwrap_yaw(previous_yaw, yaw)
-    eta_dot = earth_from_body(psi, (sample.u, sample.v, sample.r))
-    return (sample.x, sample.y, psi), eta_dot
+    x, y, qx, qy, qz, qw, u, v, r = sample
+    if previous_yaw is None:
+        return pose_of_fields(x, y, qx, qy, qz, qw, u, v, r, 0.0, False)
+    return pose_of_fields(x, y, qx, qy, qz, qw, u, v, r, previous_yaw, True)
+
+
+_compiled = numba.njit(cache=True, nogil=True)
+_quaternion_to_yaw = _compiled(quaternion_to_yaw)  # the same source, compiled
+_unwrap_yaw = _compiled(unwrap_yaw)
+_earth_from_body = _compiled(earth_from_body)
+_body_from_earth = _compiled(body_from_earth)
+_yaw_to_quaternion = _compiled(yaw_to_quaternion)
+
+
+@_compiled
+def pose_of_fields(x: float, y: float, qx: float, qy: float, qz: float, qw: float, u: float,
+                   v: float, r: float, previous_yaw: float,
+                   unwrap: bool) -> tuple[Vec3, Vec3]:
+    """:func:`measurement_from_odometry` of an odometry's fields; ``unwrap`` False: the yaw
+    as the quaternion gives it (``previous_yaw`` unused)."""
+    yaw = _quaternion_to_yaw((qx, qy, qz, qw))
+    psi = _unwrap_yaw(previous_yaw, yaw) if unwrap else yaw
+    return (x, y, psi), _earth_from_body(psi, (u, v, r))
+
+
+@_compiled
+def noisy_fields(state: State, noise: tuple[float, ...]) -> tuple[float, ...]:
+    """The odometry fields (x, y, qx, qy, qz, qw, u, v, r) of the true ``state`` (x, y, psi,
+    x_dot, y_dot, psi_dot; NED) with ``noise`` (north, east [m], heading [rad], surge, sway
+    [m/s], yaw rate [rad/s]) added: the body velocities are the true earth velocities turned
+    by the MEASURED heading (docs/sensors.md)."""
+    psi = state[2] + noise[2]
+    u, v, r = _body_from_earth(psi, (state[3], state[4], state[5]))
+    qx, qy, qz, qw = _yaw_to_quaternion(psi)
+    return (state[0] + noise[0], state[1] + noise[1], qx, qy, qz, qw, u + noise[3],
+            v + noise[4], r + noise[5])
+
+
+@_compiled
+def noisy_pose(state: State, noise: tuple[float, ...],
+               previous_yaw: float) -> tuple[Vec3, Vec3]:
+    """(eta, eta_dot) that a controller reads from the odometry of :func:`noisy_fields`, its
+    yaw unwrapped against ``previous_yaw``: both sides of the message in one call."""
+    x, y, qx, qy, qz, qw, u, v, r = noisy_fields(state, noise)
+    return pose_of_fields(x, y, qx, qy, qz, qw, u, v, r, previous_yaw, True)
 
 
 def body_wrench_from_command(psi: float, u_earth: Vec3) -> Vec3:

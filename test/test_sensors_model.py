@@ -15,8 +15,20 @@ from scipy import stats
 
 from mass_sim.environment.scaling import FroudeScale
 from mass_sim.environment.seeds import STREAMS, generator, stream_sequence
-from mass_sim.kinematics import quaternion_to_yaw
-from mass_sim.measurement import odometry_from_state
+from mass_sim.kinematics import (
+    body_from_earth,
+    earth_from_body,
+    quaternion_to_yaw,
+    unwrap_yaw,
+    yaw_to_quaternion,
+)
+from mass_sim.measurement import (
+    OdometrySample,
+    measurement_from_odometry,
+    noisy_fields,
+    noisy_pose,
+    odometry_from_state,
+)
 from mass_sim.sensors.model import SensorModel
 from mass_sim.sensors.parameters import SensorParameters
 
@@ -232,3 +244,31 @@ def test_steps_may_not_go_back_past_a_block():
     model.measure(10_000, ZERO_STATE)
     with pytest.raises(ValueError, match="goes forward only"):
         model.measure(10, ZERO_STATE)
+
+
+def _python_round_trip(state, noise, previous_yaw):
+    """The message path in plain Python: the sensor's fields from the kinematics helpers,
+    then the controller's reading of them (the helpers uncompiled, one by one)."""
+    psi = state[2] + noise[2]
+    u, v, r = body_from_earth(psi, (state[3], state[4], state[5]))
+    qz, qw = yaw_to_quaternion(psi)[2:]
+    fields = (state[0] + noise[0], state[1] + noise[1], 0.0, 0.0, qz, qw, u + noise[3],
+              v + noise[4], r + noise[5])
+    yaw = unwrap_yaw(previous_yaw, quaternion_to_yaw(fields[2:6]))
+    return fields, ((fields[0], fields[1], yaw), earth_from_body(yaw, fields[6:]))
+
+
+def test_the_compiled_sample_and_its_reading_are_the_python_helpers_bit_for_bit():
+    """noisy_fields (the plant's sample), measurement_from_odometry (the controller's
+    reading) and noisy_pose (both in one call, the offline loop) against the uncompiled
+    kinematics helpers composed in Python, on 20,000 random states, noises and previous
+    yaws, whole turns included: every bit equal."""
+    rng = np.random.default_rng(11)
+    for _ in range(20_000):
+        state = tuple(rng.normal(0.0, [50.0, 50.0, 20.0, 1.0, 1.0, 0.3]).tolist())
+        noise = tuple(rng.normal(0.0, [1.0, 1.0, 0.05, 0.05, 0.05, 0.01]).tolist())
+        previous = float(state[2] + rng.normal(0.0, 10.0))
+        fields, pose = _python_round_trip(state, noise, previous)
+        assert noisy_fields(state, noise) == fields
+        assert measurement_from_odometry(OdometrySample(*fields), previous) == pose
+        assert noisy_pose(state, noise, previous) == pose

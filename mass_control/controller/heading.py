@@ -18,7 +18,7 @@ so that offline, lockstep and a bag give the same errors.
 from __future__ import annotations
 
 from mass_sim.kinematics import TWO_PI, Vec3, unwrap_yaw
-from mass_sim.measurement import OdometrySample, measurement_from_odometry
+from mass_sim.measurement import OdometrySample, measurement_from_odometry, noisy_pose
 
 
 def initial_turn(measured_yaw: float, desired_yaw: float) -> float:
@@ -52,6 +52,15 @@ class HeadingContinuity:
         desired yaw continued (:meth:`desired`) [rad]; :meth:`commit` them once used."""
         psi_d = self.desired(desired_yaw)
         eta, eta_dot = measurement_from_odometry(sample, self.anchor(psi_d))
+        return eta, eta_dot, psi_d
+
+    def measure_noisy(self, state: tuple[float, ...], noise: tuple[float, ...],
+                      desired_yaw: float) -> tuple[Vec3, Vec3, float]:
+        """:meth:`measure` of the odometry a sensor model makes from the true ``state`` and
+        its ``noise`` (:meth:`SensorModel.inputs`), without building the sample: the same
+        bits in one compiled call (:func:`noisy_pose`)."""
+        psi_d = self.desired(desired_yaw)
+        eta, eta_dot = noisy_pose(state, noise, self.anchor(psi_d))
         return eta, eta_dot, psi_d
 
     def commit(self, measured_yaw: float, desired_yaw: float) -> None:

@@ -28,7 +28,7 @@ from mass_control.laws.tde import TimeDelayEstimationLaw
 from mass_control.offline.sampling import SampleSchedule
 from mass_control.reference.trajectory import Trajectory
 from mass_sim.integrator import State
-from mass_sim.measurement import OdometrySample, command_from_body_wrench
+from mass_sim.measurement import command_from_body_wrench, odometry_from_state
 from mass_sim.plant import Plant
 from mass_sim.sensors.model import SensorModel
 from mass_sim.timing import NANOSECONDS, stamp_to_seconds
@@ -79,7 +79,7 @@ def run_closed_loop(plant: Plant, law: ControlLaw, trajectory: Trajectory,
             if sensor is None:
                 tau = limited.step(stamp_ns, eta, eta_dot, reference)
             else:
-                tau = _step_on_odometry(limited, heading, sensor.measure(step, state), stamp_ns,
+                tau = _step_on_odometry(limited, heading, sensor, step, state, stamp_ns,
                                         reference, tau)
             u = command_from_body_wrench(state[2], tau) if sensor else \
                 command_from_body_wrench(eta[2], tau)
@@ -107,14 +107,21 @@ def run_closed_loop(plant: Plant, law: ControlLaw, trajectory: Trajectory,
                          diverged_at_s=diverged_at_s, divergence_reason=reason)
 
 
-def _step_on_odometry(limited: LimitedLaw, heading: HeadingContinuity,
-                      sample: OdometrySample | None, stamp_ns: int,
-                      reference: tuple, tau: tuple[float, ...]) -> tuple[float, ...]:
-    """The body wrench on a measured sample, as the controller core computes it (the yaw
-    continued by :class:`HeadingContinuity`); a lost sample keeps the held ``tau``."""
-    if sample is None:
+def _step_on_odometry(limited: LimitedLaw, heading: HeadingContinuity, sensor: SensorModel,
+                      step: int, state: State, stamp_ns: int, reference: tuple,
+                      tau: tuple[float, ...]) -> tuple[float, ...]:
+    """The body wrench on the odometry ``sensor`` publishes at ``step``, as the controller
+    core computes it (the yaw continued by :class:`HeadingContinuity`); a noisy sample is
+    made and read in one compiled call (:meth:`HeadingContinuity.measure_noisy`, the same
+    bits as the message's round trip); a lost sample keeps the held ``tau``."""
+    inputs = (state, None) if sensor.perfect else sensor.inputs(step, state)
+    if inputs is None:
         return tau
-    eta, eta_dot, psi_d = heading.measure(sample, reference[0][2])
+    measured, noise = inputs
+    if noise is None:
+        eta, eta_dot, psi_d = heading.measure(odometry_from_state(measured), reference[0][2])
+    else:
+        eta, eta_dot, psi_d = heading.measure_noisy(measured, noise, reference[0][2])
     position_d = reference[0]
     reference = ((position_d[0], position_d[1], psi_d), *reference[1:])
     tau = limited.step(stamp_ns, eta, eta_dot, reference)

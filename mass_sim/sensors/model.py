@@ -30,8 +30,7 @@ from mass_sim.environment.current import exact_discretisation
 from mass_sim.environment.scaling import FroudeScale
 from mass_sim.environment.seeds import generator
 from mass_sim.integrator import State
-from mass_sim.kinematics import body_from_earth, yaw_to_quaternion
-from mass_sim.measurement import OdometrySample, odometry_from_state
+from mass_sim.measurement import OdometrySample, noisy_fields, odometry_from_state
 from mass_sim.sensors.parameters import SECTION, SensorParameters
 from mass_sim.validation import ConfigurationError, finite_float
 
@@ -135,7 +134,12 @@ class SensorModel:
         self.noise = SensorNoise(p, dt_s, sequence) if p.has_noise else None
         self._block_start = -BLOCK_STEPS  # blocks are drawn when a step first needs one
         self._lost: tuple[bool, ...] | list[bool] = _NEVER_LOST
-        self._noise: list[list[float]] = []
+        self._noise: list[tuple[float, ...]] = []
+
+    @property
+    def perfect(self) -> bool:
+        """True when the odometry is the true state (no noise, latency or dropouts)."""
+        return self._perfect
 
     def measure(self, step: int, state: State) -> OdometrySample | None:
         """The odometry published at plant step ``step`` (non-decreasing from call to call),
@@ -143,20 +147,26 @@ class SensorModel:
         unwrapped yaw). None: the sample is lost, or (latency d) ``step`` < d."""
         if self._perfect:
             return odometry_from_state(state)
+        inputs = self.inputs(step, state)
+        if inputs is None:
+            return None
+        measured, noise = inputs
+        if noise is None:
+            return odometry_from_state(measured)
+        return OdometrySample._make(noisy_fields(measured, noise))
+
+    def inputs(self, step: int, state: State) -> tuple[State, tuple[float, ...] | None] | None:
+        """What :meth:`measure` makes the sample of ``step`` from: the true state it measures
+        (``latency_steps`` old) and the step's noise (north, east, heading, surge, sway, yaw
+        rate; None without noise); None where :meth:`measure` gives None. Not for
+        ``perfect`` sensors (the state itself)."""
         offset = step - self._block_start
         if not 0 <= offset < BLOCK_STEPS:
             offset = self._move_to(step)
         measured = self._delayed(step, state) if self._latency else state
         if measured is None or self._lost[offset]:
             return None
-        if self.noise is None:
-            return odometry_from_state(measured)
-        dx, dy, dpsi, du, dv, dr = self._noise[offset]
-        psi = measured[2] + dpsi
-        u, v, r = body_from_earth(psi, (measured[3], measured[4], measured[5]))
-        qx, qy, qz, qw = yaw_to_quaternion(psi)
-        return OdometrySample(measured[0] + dx, measured[1] + dy, qx, qy, qz, qw,
-                              u + du, v + dv, r + dr)
+        return measured, None if self.noise is None else self._noise[offset]
 
     def record(self, step: int, state: State) -> None:
         """Keep the true state of a step that is not published, for a later sample to measure
@@ -191,7 +201,7 @@ class SensorModel:
         if self.losses is not None:
             self._lost = self.losses.block(BLOCK_STEPS)
         if self.noise is not None:
-            self._noise = self.noise.block(BLOCK_STEPS).tolist()
+            self._noise = list(map(tuple, self.noise.block(BLOCK_STEPS).tolist()))
 
 
 class SensorNoise:
