@@ -32,6 +32,11 @@ class HeadingContinuity:
     def __init__(self) -> None:
         self._measured: float | None = None
         self._desired: float | None = None
+        # Load the compiled reading now (once a process, from numba's cache), so that no
+        # sample of a realtime controller pays it.
+        noisy_pose((0.0,) * 6, (0.0,) * 6, 0.0)
+        measurement_from_odometry(OdometrySample(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0),
+                                  0.0)
 
     def restart(self) -> None:
         """The next measured yaw starts a new turn choice (law restart); the desired yaw

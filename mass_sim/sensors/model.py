@@ -135,6 +135,8 @@ class SensorModel:
         self._block_start = -BLOCK_STEPS  # blocks are drawn when a step first needs one
         self._lost: tuple[bool, ...] | list[bool] = _NEVER_LOST
         self._noise: list[tuple[float, ...]] = []
+        # Load the compiled sample now (once a process), so that no published sample pays it.
+        noisy_fields((0.0,) * 6, (0.0,) * 6)
 
     @property
     def perfect(self) -> bool:
