@@ -110,11 +110,8 @@ class ShipModel:
         sec. 10.3, relative motion in an irrotational current; the Coriolis term keeps nu, since
         this model does not split rigid-body from added mass: docs/decisions.md).
         """
-        if current_earth is None:
-            return nominal_forces_of(self.parameters, psi, eta_dot[0], eta_dot[1], eta_dot[2],
-                                     0.0, 0.0, False)
         return nominal_forces_of(self.parameters, psi, eta_dot[0], eta_dot[1], eta_dot[2],
-                                 current_earth[0], current_earth[1], True)
+                                 *current_arguments(current_earth))
 
     def inertia_times(self, psi: float, a: Vec3) -> Vec3:
         """M(eta) @ a = J M_sym J^T a, for an earth-frame acceleration-like vector ``a``."""
@@ -134,10 +131,16 @@ class ShipModel:
         ``force`` is the earth-frame sum U_c + U_d [N, N m]; ``current_earth``: see
         :meth:`nominal_forces`.
         """
-        with_current = current_earth is not None
-        north, east = (current_earth[0], current_earth[1]) if with_current else (0.0, 0.0)
         return acceleration_of(self.parameters, psi, eta_dot[0], eta_dot[1], eta_dot[2],
-                               force[0], force[1], force[2], north, east, with_current)
+                               force[0], force[1], force[2], *current_arguments(current_earth))
+
+
+def current_arguments(current_earth: Vec3 | None) -> tuple[float, float, bool]:
+    """What the compiled paths take for a current: (north, east [m/s], present), from the
+    water's velocity (north, east, 0) or None in calm water."""
+    if current_earth is None:
+        return 0.0, 0.0, False
+    return current_earth[0], current_earth[1], True
 
 
 _compiled = numba.njit(cache=True, nogil=True)

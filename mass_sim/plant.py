@@ -32,7 +32,7 @@ from mass_sim.environment.loads.sampled_loads import SampledLoads
 from mass_sim.environment.realization import Environment
 from mass_sim.integrator import State
 from mass_sim.kinematics import Vec3
-from mass_sim.model import ShipModel, acceleration_of
+from mass_sim.model import ShipModel, acceleration_of, current_arguments
 
 ZERO: Vec3 = (0.0, 0.0, 0.0)
 
@@ -76,10 +76,9 @@ class Plant:
     def acceleration(self, t_s: float, state: State, u_earth: Sequence[float]) -> Vec3:
         """eta_ddot [m/s^2, rad/s^2] at time ``t_s`` with the command ``u_earth`` applied
         (and the step's held current and load)."""
-        current = self.current_earth
         return acceleration_at(self.model.parameters, self.disturbance.parameters, t_s,
                                state[2], state[3], state[4], state[5], u_earth[0], u_earth[1],
-                               u_earth[2], self.load_earth, *_current(current))
+                               u_earth[2], self.load_earth, *current_arguments(self.current_earth))
 
     def derivative(self, t_s: float, state: State, u_earth: Sequence[float]) -> State:
         """d/dt of the 6-state."""
@@ -126,7 +125,7 @@ class Plant:
         (offline, the plant node) sees the same current sequence under the same seed."""
         following = advance_of(self.model.parameters, self.disturbance.parameters, t_s,
                                tuple(state), (u_earth[0], u_earth[1], u_earth[2]),
-                               self.load_earth, *_current(self.current_earth), dt_s)
+                               self.load_earth, *current_arguments(self.current_earth), dt_s)
         if self.environment is not None:
             self.environment.current.step()
         return following
@@ -135,13 +134,6 @@ class Plant:
         """:meth:`prepare_step` then :meth:`advance`."""
         self.prepare_step(t_s, state, dt_s)
         return self.advance(t_s, state, u_earth, dt_s)
-
-
-def _current(current_earth: Vec3 | None) -> tuple[float, float, bool]:
-    """(north, east [m/s], present) of a held current (None: calm water)."""
-    if current_earth is None:
-        return 0.0, 0.0, False
-    return current_earth[0], current_earth[1], True
 
 
 _compiled = numba.njit(cache=True, nogil=True)

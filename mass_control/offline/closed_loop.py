@@ -114,7 +114,7 @@ def _step_on_odometry(limited: LimitedLaw, heading: HeadingContinuity, sensor: S
     core computes it (the yaw continued by :class:`HeadingContinuity`); a noisy sample is
     made and read in one compiled call (:meth:`HeadingContinuity.measure_noisy`, the same
     bits as the message's round trip); a lost sample keeps the held ``tau``."""
-    inputs = (state, None) if sensor.perfect else sensor.inputs(step, state)
+    inputs = sensor.inputs(step, state)
     if inputs is None:
         return tau
     measured, noise = inputs

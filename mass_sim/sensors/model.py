@@ -138,16 +138,11 @@ class SensorModel:
         # Load the compiled sample now (once a process), so that no published sample pays it.
         noisy_fields((0.0,) * 6, (0.0,) * 6)
 
-    @property
-    def perfect(self) -> bool:
-        """True when the odometry is the true state (no noise, latency or dropouts)."""
-        return self._perfect
-
     def measure(self, step: int, state: State) -> OdometrySample | None:
         """The odometry published at plant step ``step`` (non-decreasing from call to call),
         ``state`` being the true (x, y, psi, x_dot, y_dot, psi_dot) of that step (NED,
         unwrapped yaw). None: the sample is lost, or (latency d) ``step`` < d."""
-        if self._perfect:
+        if self._perfect:  # the plant node's every sample: no call more than it needs
             return odometry_from_state(state)
         inputs = self.inputs(step, state)
         if inputs is None:
@@ -160,8 +155,9 @@ class SensorModel:
     def inputs(self, step: int, state: State) -> tuple[State, tuple[float, ...] | None] | None:
         """What :meth:`measure` makes the sample of ``step`` from: the true state it measures
         (``latency_steps`` old) and the step's noise (north, east, heading, surge, sway, yaw
-        rate; None without noise); None where :meth:`measure` gives None. Not for
-        ``perfect`` sensors (the state itself)."""
+        rate; None without noise); None where :meth:`measure` gives None."""
+        if self._perfect:
+            return state, None
         offset = step - self._block_start
         if not 0 <= offset < BLOCK_STEPS:
             offset = self._move_to(step)

@@ -101,9 +101,6 @@ def load_of_step(t_s: float, x: float, y: float, psi: float, x_dot: float, y_dot
     half = 0.5 * dt_s
     midpoint_s = t_s + half
     psi_mid = psi + half * r
-    c, s = math.cos(psi), math.sin(psi)
-    u = c * x_dot + s * y_dot  # J(psi)^T eta_dot: the body velocities over ground
-    v = -s * x_dot + c * y_dot
     if interval_s == 0.0:
         _node_into(memory, _NODES, midpoint_s, half, x, y, psi, x_dot, y_dot, r, harmonics,
                    table, wind[_WIND_MEAN])
@@ -121,6 +118,9 @@ def load_of_step(t_s: float, x: float, y: float, psi: float, x_dot: float, y_dot
         yaw = _horner(memory, 2, p)
         wind_speed = _horner(memory, 3, p)
     if wind[_HAS_WINDAGE] != 0.0:
+        c, s = math.cos(psi), math.sin(psi)
+        u = c * x_dot + s * y_dot  # J(psi)^T eta_dot: the body velocities over ground
+        v = -s * x_dot + c * y_dot
         w_x, w_y, w_n = force_of(u, v, psi_mid, wind_speed, wind[_WIND_TO], wind[_WINDAGE:])
         surge, sway, yaw = surge + w_x, sway + w_y, yaw + w_n
     c_mid, s_mid = math.cos(psi_mid), math.sin(psi_mid)
