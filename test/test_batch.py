@@ -1,11 +1,13 @@
-"""The batch core against the scalar code it transcribes: every equation on random states
-(model, Eq. 29, RK4, each law behind its limits) to 1e-12, and whole runs of a seeded random
-mix of cases (laws, mismatch, law parameters, limits, odometry rates, a diverging preset),
-batched by BatchEngine, equal to the scalar loop's rows to 1e-9 relative on every metric.
+"""The batch core against the scalar code: the plant's step and Eq. 29 are the scalar
+plant's own compiled kernels run per column (checked bit for bit, each column with its own
+scenario's plant, a diverged column frozen); the model as the laws use it and each law behind
+its limits are numpy transcriptions checked on random states to 1e-12; and whole runs of a
+seeded random mix of cases (laws, mismatch, law parameters, limits, odometry rates, a
+diverging preset), batched by BatchEngine, equal the scalar loop's rows to 1e-9 relative on
+every metric.
 
 The expected values are the scalar classes' own results (mass_sim.model, mass_sim.plant,
-mass_control.laws, mass_control.controller.limits, run_closed_loop): the batch code shares
-none of their arithmetic, only their parameters."""
+mass_control.laws, mass_control.controller.limits, run_closed_loop)."""
 
 from __future__ import annotations
 
@@ -15,7 +17,6 @@ from campaign_harness import run_campaign
 from row_equality import assert_rows_equal
 
 from mass_control.batch.closed_loop import run_batch, unsupported_reason
-from mass_control.batch.disturbance import BatchDisturbance
 from mass_control.batch.laws import BatchLaw
 from mass_control.batch.limits import BatchLimitedLaw
 from mass_control.batch.model import BatchShipModel, body_velocities
@@ -66,29 +67,55 @@ def random_state(rng):
                       rng.normal(0.0, 2.0, (2, N)), rng.normal(0.0, 0.5, (1, N))))
 
 
-def test_model_forces_inertia_and_plant_acceleration_equal_the_scalar_model():
+def test_model_forces_and_inertia_equal_the_scalar_model():
     rng = np.random.default_rng(1)
-    vessels, forms, sections = random_plants(rng)
+    vessels, forms, _ = random_plants(rng)
     state, a = random_state(rng), rng.normal(0.0, 3.0, (3, N))
-    u_earth = rng.normal(0.0, 100.0, (3, N))
     model = BatchShipModel(vessels, forms)
-    plant = BatchPlant(model, BatchDisturbance(sections, vessels))
     c, s = np.cos(state[2]), np.sin(state[2])
     u, v = body_velocities(c, s, state[3], state[4])
     forces = model.nominal_forces(c, s, state[3], state[4], state[5], u, v)
     inertia = model.inertia_times(c, s, tuple(a))
-    t_s = 3.7
-    acceleration = plant.acceleration(t_s, state, tuple(u_earth))
-    following = plant.advance(t_s, state, tuple(u_earth), 0.001)
     for j in range(N):
         ship = ShipModel(vessels[j], forms[j])
-        scalar = Plant(ship, disturbance_from_mapping(sections[j], vessels[j]))
         column = col(state, j)
         assert_close([f[j] for f in forces], ship.nominal_forces(column[2], column[3:]))
         assert_close([f[j] for f in inertia], ship.inertia_times(column[2], col(a, j)))
-        assert_close([f[j] for f in acceleration],
-                     scalar.acceleration(t_s, column, col(u_earth, j)))
-        assert_close(following[:, j], scalar.advance(t_s, column, col(u_earth, j), 0.001))
+
+
+def _batch_and_scalar_plants(rng):
+    """A batch plant of N random plants and the N scalar plants it holds, in a sea for
+    about two thirds of them (a random current and load each), calm for the others."""
+    vessels, forms, sections = random_plants(rng)
+    models = [ShipModel(vessel, form) for vessel, form in zip(vessels, forms, strict=True)]
+    disturbances = [disturbance_from_mapping(section, vessel)
+                    for section, vessel in zip(sections, vessels, strict=True)]
+    batch = BatchPlant(models, disturbances)
+    scalar = [Plant(model, disturbance) for model, disturbance in zip(models, disturbances,
+                                                                      strict=True)]
+    batch.with_current = rng.random(N) < 0.66
+    batch.current = rng.normal(0.0, 0.3, (2, N)) * batch.with_current
+    batch.load = rng.normal(0.0, 5.0, (3, N))
+    for j, plant in enumerate(scalar):
+        if batch.with_current[j]:
+            plant.current_earth = (*col(batch.current, j), 0.0)
+        plant.load_earth = col(batch.load, j)
+    return batch, scalar
+
+
+def test_each_column_of_a_batch_step_is_its_scalar_plants_step_bit_for_bit():
+    rng = np.random.default_rng(4)
+    batch, scalar = _batch_and_scalar_plants(rng)
+    state, u_earth = random_state(rng), rng.normal(0.0, 100.0, (3, N))
+    alive = rng.random(N) < 0.8
+    following = batch.advance(3.7, state, u_earth, 0.001, alive)
+    assert alive.any() and not alive.all()
+    for j in range(N):
+        expected = (scalar[j].advance(3.7, col(state, j), col(u_earth, j), 0.001) if alive[j]
+                    else col(state, j))  # a diverged column is frozen
+        assert col(following, j) == expected
+    # The columns are the scenarios': another column's plant gives another step.
+    assert col(following, 1) != scalar[0].advance(3.7, col(state, 1), col(u_earth, 1), 0.001)
 
 
 def test_eq29_in_every_option_equals_the_scalar_disturbance():
@@ -97,15 +124,18 @@ def test_eq29_in_every_option_equals_the_scalar_disturbance():
     assert {str(sorted(section.items())) for section in sections} >= {
         str(sorted({"model": "paper_eq29", "inertia_scaling": scaling, "frame": frame}.items()))
         for scaling in (False, True) for frame in ("transpose", "body")}
+    disturbances = [disturbance_from_mapping(section, vessel)
+                    for section, vessel in zip(sections, vessels, strict=True)]
+    plant = BatchPlant([ShipModel(vessel) for vessel in vessels], disturbances)
     state = random_state(rng)
-    c, s = np.cos(state[2]), np.sin(state[2])
-    u, v = body_velocities(c, s, state[3], state[4])
     for t_s in (0.0, 1.234, 77.5):
-        force = BatchDisturbance(sections, vessels).force_earth(t_s, c, s, u, v, state[5])
+        force = plant.disturbance_earth(t_s, state[2], state[3:])
         for j in range(N):
-            expected = disturbance_from_mapping(sections[j], vessels[j]).force_earth(
-                t_s, float(state[2, j]), col(state[3:], j))
-            assert_close([f[j] for f in force], expected)
+            assert col(force, j) == disturbances[j].force_earth(t_s, float(state[2, j]),
+                                                                col(state[3:], j))
+    calm = BatchPlant([ShipModel(vessel) for vessel in vessels],
+                      [disturbance_from_mapping({"model": "none"}, vessel) for vessel in vessels])
+    assert calm.disturbance_earth(1.0, state[2], state[3:]) is None
 
 
 def random_parameters(rng, law):

@@ -26,11 +26,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from mass_control.batch.controller import BatchController
-from mass_control.batch.disturbance import BatchDisturbance
 from mass_control.batch.laws import Reference, keep
 from mass_control.batch.limits import earth_from_body
 from mass_control.batch.metrics import BatchMetrics
-from mass_control.batch.model import BatchShipModel, body_velocities
 from mass_control.batch.plant import BatchPlant
 from mass_control.batch.sea import BatchSea
 from mass_control.batch.sensors import BatchSensors
@@ -39,6 +37,8 @@ from mass_control.laws.parameters import LawParameters
 from mass_control.laws.registry import law_entry
 from mass_control.offline.sampling import SampleSchedule
 from mass_control.scenario import Scenario
+from mass_sim.disturbance import disturbance_from_mapping
+from mass_sim.model import ShipModel
 from mass_sim.timing import NANOSECONDS, stamp_to_seconds
 from mass_sim.validation import ConfigurationError
 
@@ -116,12 +116,11 @@ def _parameters(scenarios: Sequence[Scenario], laws: Sequence[str]) -> list[LawP
     return [p for p in params if p is not None]
 
 
-def _sum(disturbance: tuple | None, load: np.ndarray | None) -> np.ndarray | None:
+def _sum(disturbance: np.ndarray | None, load: np.ndarray | None) -> np.ndarray | None:
     """U_d of a sample (3, N): the disturbance plus the step's load, as the scalar row."""
-    if disturbance is None:
-        return load
-    stacked = np.stack(disturbance)
-    return stacked if load is None else stacked + load
+    if disturbance is None or load is None:
+        return load if disturbance is None else disturbance
+    return disturbance + load
 
 
 def _law_on_odometry(controller: BatchController, sensors: BatchSensors, stamp_ns: int,
@@ -158,9 +157,9 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
     coriolis = [sc.plant.coriolis for sc in scenarios]
     true_vessels = [sc.plant.vessel.scaled(sc.plant.inertia_factor, sc.plant.damping_factor)
                     for sc in scenarios]
-    plant = BatchPlant(BatchShipModel(true_vessels, coriolis),
-                       BatchDisturbance([sc.plant.disturbance for sc in scenarios],
-                                        true_vessels))
+    plant = BatchPlant([ShipModel(vessel, form) for vessel, form in zip(true_vessels, coriolis)],
+                       [disturbance_from_mapping(sc.plant.disturbance, vessel)
+                        for sc, vessel in zip(scenarios, true_vessels)])
     sea = BatchSea.of([sc.plant for sc in scenarios])
     sensors = BatchSensors.of(scenarios, dt_s)
     controller = BatchController(params, [sc.plant.vessel for sc in scenarios], coriolis,
@@ -177,7 +176,6 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
     diverged_at: list[float | None] = [None] * n
     reasons: list[str | None] = [None] * n
     turn: np.ndarray | None = None
-    turn_free = False
     started = time.perf_counter()
     with np.errstate(all="ignore"):  # a diverging scenario may overflow; it is judged below
         for step in range(steps):
@@ -193,13 +191,11 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
                     psi_d = np.broadcast_to(reference[0][2], (n,))
                     turn = np.asarray([initial_turn(psi, desired) for psi, desired
                                        in zip(eta[2].tolist(), psi_d.tolist())])
-                    turn_free = not turn.any()  # the law's yaw is the plant's
                 eta[2] = np.where(turn != 0.0, eta[2] + turn, eta[2])
                 eta_dot = state[3:]
                 c, s = np.cos(eta[2]), np.sin(eta[2])
                 if sensors is None:
                     tau, u = controller.step(stamp_ns, c, s, eta, eta_dot, reference)
-                    trig = (c, s) if turn_free else None
                 else:
                     tau = _law_on_odometry(controller, sensors, stamp_ns, step, state, eta,
                                            reference, tau)
@@ -208,9 +204,7 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
                         np.where(sensors.perfect, c, trig[0]),
                         np.where(sensors.perfect, s, trig[1]))
                     u = earth_from_body(*held, tau)  # at the true yaw (perfect: the law's)
-                d = plant.disturbance.force_earth(t_s, c, s,
-                                                  *body_velocities(c, s, eta_dot[0], eta_dot[1]),
-                                                  eta_dot[2])
+                d = plant.disturbance_earth(t_s, eta[2], eta_dot)
                 metrics.add(t_s, alive, c, s, eta, reference[0], u, _sum(d, load))
                 error = eta - reference[0]
                 inside = ((np.abs(error) <= error_limit).all(axis=0)
@@ -228,9 +222,7 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
             else:
                 c, s = np.cos(state[2]), np.sin(state[2])
                 u = earth_from_body(c, s, tau)
-                trig = (c, s)
-            following = plant.advance(t_s, state, (u[0], u[1], u[2]), dt_s, trig)
-            state = following if alive.all() else np.where(alive, following, state)
+            state = plant.advance(t_s, state, u, dt_s, alive)
             if sea is not None:
                 sea.after_step()
     wall_s = (time.perf_counter() - started) / n

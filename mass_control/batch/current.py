@@ -67,24 +67,36 @@ class BatchCurrent:
     together; scenarios without a current have ``None`` in ``fields`` and a zero column."""
 
     def __init__(self, fields: Sequence[CurrentField | None]) -> None:
-        self.members = np.asarray([j for j, field in enumerate(fields) if field is not None])
+        self.members = np.asarray([j for j, field in enumerate(fields) if field is not None],
+                                  dtype=int)
         self.all_members = len(self.members) == len(fields)
         present = [field for field in fields if field is not None]
         self.speed = _ProcessColumns([field.speed for field in present])
         self.direction = _ProcessColumns([field.direction for field in present])
-        self.north = np.zeros(len(fields))
-        self.east = np.zeros(len(fields))
+        self.present = np.zeros(len(fields), dtype=bool)
+        self.present[self.members] = True
+        self.velocity = np.zeros((2, len(fields)))  # (north, east) [m/s], zero without one
         self._update()
+
+    @property
+    def north(self) -> np.ndarray:
+        """The current's north velocity [m/s] (N,)."""
+        return self.velocity[0]
+
+    @property
+    def east(self) -> np.ndarray:
+        """The current's east velocity [m/s] (N,)."""
+        return self.velocity[1]
 
     def _update(self) -> None:
         """(north, east) = V_c (cos beta_c, sin beta_c), beta_c the direction it flows TO."""
         speed, direction = self.speed.value, self.direction.value
         north, east = speed * np.cos(direction), speed * np.sin(direction)
         if self.all_members:
-            self.north, self.east = north, east
+            self.velocity[0], self.velocity[1] = north, east
         else:
-            self.north[self.members] = north
-            self.east[self.members] = east
+            self.velocity[0, self.members] = north
+            self.velocity[1, self.members] = east
 
     def step(self) -> None:
         """Advance every current one step (after the plant's step, as the scalar plant)."""

@@ -38,7 +38,7 @@ class BatchSea:
                      alive: np.ndarray) -> np.ndarray | None:
         """Hold the current and U_env (3, N) [N, N, N m, earth] of the step from ``t_s``
         [s] in ``plant``; return U_env (None without loads)."""
-        plant.current = (self.current.north, self.current.east)
+        plant.current, plant.with_current = self.current.velocity, self.current.present
         if self.loads is not None:
             plant.load = self.loads.for_step(t_s, state, dt_s, alive)
         return plant.load
