@@ -63,7 +63,7 @@ def test_batch_current_equals_each_scalar_current_step_by_step(monkeypatch):
 
 def test_batch_loads_equal_each_scalar_sampled_load_step_by_step():
     """The same random state sequence into SampledLoads and BatchHullLoads: every step's
-    U_env agrees to 1e-12 of its scale, calm columns are zero, frozen columns are skipped."""
+    U_env is the same to the bit, calm columns are zero, frozen columns are skipped."""
     sea_states, seeds = [2, 4, 6, 4], [0, 1, 2, 3]
     scalar = [plant.loads for plant in sea_plants(sea_states, seeds)]
     columns = [plant.loads for plant in sea_plants(sea_states, seeds)]
@@ -78,8 +78,7 @@ def test_batch_loads_equal_each_scalar_sampled_load_step_by_step():
         assert not load[:, 1].any()
         for column, sampled in zip([0, 2, 3, 4], scalar, strict=True):
             expected = sampled.for_step(t_s, tuple(state[:, column].tolist()), DT_S)
-            scale = max(1e-3, max(abs(x) for x in expected))
-            assert np.abs(load[:, column] - expected).max() <= 1e-12 * scale, (step, column)
+            assert tuple(load[:, column].tolist()) == expected, (step, column)
         state[:3] += DT_S * state[3:]
         state[3:] += DT_S * rng.normal(0.0, [[0.3], [0.3], [0.1]], (3, 5))
     assert batch.evaluations == scalar[0].evaluations
@@ -88,6 +87,7 @@ def test_batch_loads_equal_each_scalar_sampled_load_step_by_step():
     calls = batch.evaluations
     load = batch.for_step(1200 * DT_S + 0.05, state, DT_S, frozen)  # a new stencil
     assert batch.evaluations > calls and np.isfinite(load).all()
+    assert not load[:, 2].any() and load[:, 3].any()
 
 
 def test_a_batch_needs_one_load_interval():

@@ -81,7 +81,7 @@ class SampledLoads:
     @property
     def evaluations(self) -> int:
         """The wave part's evaluations so far (grid nodes, or steps with interval 0)."""
-        return int(self._memory[_EVALUATIONS])
+        return evaluations_in(self._memory)
 
     def for_step(self, t_s: float, state: Sequence[float], dt_s: float) -> Vec3:
         """The load held over the step from ``t_s`` [s] of length ``dt_s`` [s], the step
@@ -89,6 +89,11 @@ class SampledLoads:
         return load_of_step(t_s, state[0], state[1], state[2], state[3], state[4], state[5],
                             dt_s, self.interval_s, self._memory, self._harmonics, self._table,
                             self._wind)
+
+
+def evaluations_in(memory: np.ndarray) -> int:
+    """The wave part's evaluations recorded in a step load's ``memory`` (:data:`MEMORY`)."""
+    return int(memory[_EVALUATIONS])
 
 
 @numba.njit(cache=True, nogil=True)
