@@ -70,7 +70,7 @@ def measurement_from_odometry(sample: OdometrySample,
 
 _compiled = numba.njit(cache=True, nogil=True)
 _quaternion_to_yaw = _compiled(quaternion_to_yaw)  # the same source, compiled
-_unwrap_yaw = _compiled(unwrap_yaw)
+unwrap_yaw_of = _compiled(unwrap_yaw)  # the same source, compiled (the batch core calls it too)
 _earth_from_body = _compiled(earth_from_body)
 _body_from_earth = _compiled(body_from_earth)
 _yaw_to_quaternion = _compiled(yaw_to_quaternion)
@@ -83,7 +83,7 @@ def pose_of_fields(x: float, y: float, qx: float, qy: float, qz: float, qw: floa
     """:func:`measurement_from_odometry` of an odometry's fields; ``unwrap`` False: the yaw
     as the quaternion gives it (``previous_yaw`` unused)."""
     yaw = _quaternion_to_yaw((qx, qy, qz, qw))
-    psi = _unwrap_yaw(previous_yaw, yaw) if unwrap else yaw
+    psi = unwrap_yaw_of(previous_yaw, yaw) if unwrap else yaw
     return (x, y, psi), _earth_from_body(psi, (u, v, r))
 
 

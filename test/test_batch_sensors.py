@@ -33,9 +33,9 @@ BURSTS = {"sensors.preset": "gnss", "sensors.latency_steps": 3, "sensors.dropout
 
 
 def test_batch_odometry_equals_each_scalar_sensor_read_back():
-    """Every step recorded, every 7th measured, into the third noise block; a lost sample
-    (None from the scalar model) must be one the batch did not receive, and the heading
-    continues from the last received one in both."""
+    """Every step recorded, every 7th measured, into the third noise block: the same bits;
+    a lost sample (None from the scalar model) must be one the batch did not receive, and
+    the heading continues from the last received one in both."""
     scenarios = [load_scenario("paper", {"seed": 3, "sensors": "gnss"}),
                  load_scenario("paper", {"seed": 4}),
                  load_scenario("paper", {"seed": 5, "sensors": "rtk"}),
@@ -73,9 +73,8 @@ def test_batch_odometry_equals_each_scalar_sensor_read_back():
                 expected_eta, expected_eta_dot, expected_psi_d = heading.measure(
                     sample, float(desired[j]))
                 heading.commit(expected_eta[2], expected_psi_d)
-                np.testing.assert_allclose(eta[:, j], expected_eta, rtol=1e-13, atol=1e-13)
-                np.testing.assert_allclose(eta_dot[:, j], expected_eta_dot, rtol=1e-12,
-                                           atol=1e-13)
+                assert tuple(eta[:, j].tolist()) == expected_eta  # the same kernels: bits
+                assert tuple(eta_dot[:, j].tolist()) == expected_eta_dot
                 assert psi_d[j] == expected_psi_d
             turns += int(abs(eta[2, 3] - state[2, 3]) > math.pi)
         state[:3] += DT_S * state[3:]

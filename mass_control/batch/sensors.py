@@ -8,11 +8,13 @@ with the column's latency d:
     (u_m, v_m, r_m) = J(psi_m)^T eta_dot_{k-d} + (w_u, w_v, w_r)_k               (body FRD)
 
 or nothing: the sample is lost (the column's dropout process at step k) or k < d. Then the
-odometry round trip: psi_m to the quaternion (0, 0, sin psi_m/2, cos psi_m/2) and back by
-atan2, unwrapped against the column's last received measured yaw (before its first sample,
-against the desired yaw), eta_dot_m = J(psi)(u_m, v_m, r_m); the desired yaw unwrapped
-against the last received sample's (:class:`mass_control.controller.heading.HeadingContinuity`,
-committed only where a sample arrived).
+odometry round trip and the heading's continuity, per column with the scalar code's own
+compiled kernels (:func:`mass_sim.measurement.noisy_pose`, ``unwrap_yaw``): psi_m to the
+quaternion and back, unwrapped against the column's last received measured yaw (before its
+first sample, against the desired yaw), eta_dot_m = J(psi)(u_m, v_m, r_m); the desired yaw
+unwrapped against the last received sample's
+(:class:`mass_control.controller.heading.HeadingContinuity`, committed only where a sample
+arrived). A column's odometry is thus the scalar loop's to the bit.
 
 A column's noise and losses are its own scalar sensor model's (:meth:`Scenario.make_sensor`),
 drawn in the same blocks of :data:`~mass_sim.sensors.model.BLOCK_STEPS` steps, so its
@@ -24,16 +26,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numba
 import numpy as np
 
 from mass_control.scenario import Scenario
-from mass_sim.kinematics import TWO_PI
+from mass_sim.measurement import noisy_pose, unwrap_yaw_of
 from mass_sim.sensors.model import BLOCK_STEPS
-
-
-def _unwrap(previous: np.ndarray, measured: np.ndarray) -> np.ndarray:
-    """:func:`mass_sim.kinematics.unwrap_yaw` per column [rad]."""
-    return measured + TWO_PI * np.round((previous - measured) / TWO_PI)
 
 
 class BatchSensors:
@@ -58,6 +56,8 @@ class BatchSensors:
         # The true states of the last ``longest`` + 1 steps, for the delayed columns.
         self._history = np.zeros((self._longest + 1, 6, n)) if self._longest else None
         self._columns = np.arange(n)
+        self._n = n
+        self._all = np.ones(n, dtype=bool)
         self._measured_yaw = np.zeros(n)
         self._desired_yaw = np.zeros(n)
         self._received_any = np.zeros(n, dtype=bool)
@@ -93,32 +93,40 @@ class BatchSensors:
         (3, N), psi_d (N,), and ``received`` (N,), the columns whose sample arrived (None:
         all of them). Where nothing arrived, the values are not to be used."""
         offset = self._offset(step)
-        noise = np.ascontiguousarray(self._noise[:, offset].T)
         if self._history is not None:
             rows = (step - self.latency) % (self._longest + 1)
             state = self._history[rows, :, self._columns].T
         received = None
         if self._losses or step < self._longest:
             received = ~self._lost[:, offset] & (step >= self.latency)
-        psi_m = state[2] + noise[2]
-        c, s = np.cos(psi_m), np.sin(psi_m)
-        u = c * state[3] + s * state[4] + noise[3]
-        v = -s * state[3] + c * state[4] + noise[4]
-        r = state[5] + noise[5]
-        half = 0.5 * psi_m
-        qz, qw = np.sin(half), np.cos(half)
-        yaw = np.arctan2(2.0 * (qw * qz + 0.0), 1.0 - 2.0 * (0.0 + qz * qz))
-        desired_yaw = np.broadcast_to(desired_yaw, yaw.shape)
-        before = self._received_any
-        psi_d = np.where(before, _unwrap(self._desired_yaw, desired_yaw), desired_yaw)
-        psi = _unwrap(np.where(before, self._measured_yaw, psi_d), yaw)
-        if received is None:
-            self._measured_yaw, self._desired_yaw = psi, psi_d
-            self._received_any = np.ones_like(before)
-        else:
-            self._measured_yaw = np.where(received, psi, self._measured_yaw)
-            self._desired_yaw = np.where(received, psi_d, self._desired_yaw)
-            self._received_any = before | received
-        c, s = np.cos(psi), np.sin(psi)
-        eta = np.stack((state[0] + noise[0], state[1] + noise[1], psi))
-        return eta, np.stack((c * u - s * v, s * u + c * v, r)), psi_d, received
+        eta, eta_dot, psi_d = np.empty((3, self._n)), np.empty((3, self._n)), np.empty(self._n)
+        _odometry_columns(state, self._noise[:, offset],
+                          np.broadcast_to(desired_yaw, (self._n,)),
+                          self._all if received is None else received, self._measured_yaw,
+                          self._desired_yaw, self._received_any, eta, eta_dot, psi_d)
+        return eta, eta_dot, psi_d, received
+
+
+@numba.njit(cache=True, nogil=True)
+def _odometry_columns(state: np.ndarray, noise: np.ndarray, desired_yaw: np.ndarray,
+                      received: np.ndarray, measured_yaws: np.ndarray,
+                      desired_yaws: np.ndarray, received_any: np.ndarray, eta: np.ndarray,
+                      eta_dot: np.ndarray, psi_d: np.ndarray) -> None:
+    """Per column j: the desired yaw continued (``HeadingContinuity.desired``), the noisy
+    odometry of ``state[:, j]`` with ``noise[j]`` read back against the anchor
+    (``HeadingContinuity.anchor``) into ``eta``, ``eta_dot``, ``psi_d``, and, where
+    ``received``, both yaws committed."""
+    for j in range(state.shape[1]):
+        desired = (unwrap_yaw_of(desired_yaws[j], desired_yaw[j]) if received_any[j]
+                   else desired_yaw[j])
+        anchor = measured_yaws[j] if received_any[j] else desired
+        pose, velocity = noisy_pose(
+            (state[0, j], state[1, j], state[2, j], state[3, j], state[4, j], state[5, j]),
+            (noise[j, 0], noise[j, 1], noise[j, 2], noise[j, 3], noise[j, 4], noise[j, 5]),
+            anchor)
+        for i in range(3):
+            eta[i, j] = pose[i]
+            eta_dot[i, j] = velocity[i]
+        psi_d[j] = desired
+        if received[j]:
+            measured_yaws[j], desired_yaws[j], received_any[j] = pose[2], desired, True
