@@ -8,6 +8,7 @@ import pytest
 
 from mass_control.controller.core import ControllerCore
 from mass_control.controller.guard import FAULT, OK, WAITING, OdometryGuard
+from mass_control.controller.heading import HeadingContinuity
 from mass_control.controller.limits import DEFAULT_LIMITS, CommandLimiter, CommandLimits, LimitedLaw
 from mass_control.reference.horizon import ReferenceHorizon, horizon_points
 from mass_control.scenario import load_scenario
@@ -17,6 +18,7 @@ from mass_sim.measurement import (
     body_wrench_from_command,
     command_from_body_wrench,
     measurement_from_odometry,
+    noisy_fields,
     odometry_from_state,
 )
 from mass_sim.validation import ConfigurationError
@@ -284,3 +286,30 @@ def test_a_report_of_the_sent_wrench_or_none_changes_nothing(paper):
     b = unreported[0].on_odometry(MS, *FRAMES, unreported[1], MS)
     assert a.tau_body == b.tau_body
     assert reported[0].applied_corrections == 0
+
+
+def test_the_offline_loops_compiled_reading_is_the_cores_reading_of_the_message_bit_for_bit():
+    """HeadingContinuity.measure_noisy (one compiled call, the offline loop) against
+    measure on the OdometrySample the sensor model publishes (the controller core), over
+    3000 samples with heading noise wild enough to cross +-pi, desired yaws running over
+    several turns and restarts of the law: the same eta, eta_dot and psi_d to the bit, and
+    the rule itself: the first yaw after a (re)start lies within pi of the desired yaw."""
+    rng = np.random.default_rng(5)
+    offline, core = HeadingContinuity(), HeadingContinuity()
+    started = True
+    for k in range(3000):
+        if rng.random() < 0.01:
+            offline.restart()
+            core.restart()
+            started = True
+        state = tuple(rng.normal(0.0, [20.0, 20.0, 8.0, 1.0, 1.0, 0.3]).tolist())
+        noise = tuple(rng.normal(0.0, [0.5, 0.5, 1.5, 0.05, 0.05, 0.01]).tolist())
+        desired = 0.01 * k + float(rng.normal(0.0, 0.5))
+        expected = core.measure(OdometrySample(*noisy_fields(state, noise)), desired)
+        assert offline.measure_noisy(state, noise, desired) == expected
+        eta, _, psi_d = expected
+        if started:
+            assert abs(eta[2] - psi_d) <= math.pi
+            started = False
+        offline.commit(eta[2], psi_d)
+        core.commit(eta[2], psi_d)

@@ -17,8 +17,16 @@ so that offline, lockstep and a bag give the same errors.
 
 from __future__ import annotations
 
+import numba
+
+from mass_sim.integrator import State
 from mass_sim.kinematics import TWO_PI, Vec3, unwrap_yaw
-from mass_sim.measurement import OdometrySample, measurement_from_odometry, noisy_pose
+from mass_sim.measurement import (
+    OdometrySample,
+    measurement_from_odometry,
+    noisy_pose,
+    unwrap_yaw_of,
+)
 
 
 def initial_turn(measured_yaw: float, desired_yaw: float) -> float:
@@ -34,7 +42,7 @@ class HeadingContinuity:
         self._desired: float | None = None
         # Load the compiled reading now (once a process, from numba's cache), so that no
         # sample of a realtime controller pays it.
-        noisy_pose((0.0,) * 6, (0.0,) * 6, 0.0)
+        _continued_noisy_pose((0.0,) * 6, (0.0,) * 6, 0.0, 0.0, False, 0.0, False)
         measurement_from_odometry(OdometrySample(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0),
                                   0.0)
 
@@ -63,11 +71,27 @@ class HeadingContinuity:
                       desired_yaw: float) -> tuple[Vec3, Vec3, float]:
         """:meth:`measure` of the odometry a sensor model makes from the true ``state`` and
         its ``noise`` (:meth:`SensorModel.inputs`), without building the sample: the same
-        bits in one compiled call (:func:`noisy_pose`)."""
-        psi_d = self.desired(desired_yaw)
-        eta, eta_dot = noisy_pose(state, noise, self.anchor(psi_d))
-        return eta, eta_dot, psi_d
+        bits in one compiled call (:meth:`desired`, :meth:`anchor` and :func:`noisy_pose`)."""
+        measured, desired = self._measured, self._desired
+        x, y, psi, x_dot, y_dot, r, psi_d = _continued_noisy_pose(
+            state, noise, desired_yaw, 0.0 if desired is None else desired, desired is not None,
+            0.0 if measured is None else measured, measured is not None)
+        return (x, y, psi), (x_dot, y_dot, r), psi_d
 
     def commit(self, measured_yaw: float, desired_yaw: float) -> None:
         """Remember the yaws of a sample that was used."""
         self._measured, self._desired = measured_yaw, desired_yaw
+
+
+@numba.njit(cache=True, nogil=True)
+def _continued_noisy_pose(state: State, noise: tuple[float, ...], desired_yaw: float,
+                          previous_desired: float, has_desired: bool,
+                          previous_measured: float,
+                          has_measured: bool) -> tuple[float, ...]:
+    """:meth:`HeadingContinuity.measure_noisy` on its yaws (each with whether it is held):
+    (x, y, psi, x_dot, y_dot, psi_dot, psi_d), flat, so that the interpreter unpacks one
+    tuple (building the nested ones cost the offline loop about 2.5 us a sample)."""
+    psi_d = unwrap_yaw_of(previous_desired, desired_yaw) if has_desired else desired_yaw
+    anchor = previous_measured if has_measured else psi_d
+    (x, y, psi), (x_dot, y_dot, r) = noisy_pose(state, noise, anchor)
+    return x, y, psi, x_dot, y_dot, r, psi_d
