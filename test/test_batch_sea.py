@@ -17,7 +17,6 @@ from mass_control.campaign import engine as engine_module
 from mass_control.campaign.design import Case
 from mass_control.campaign.engine import BatchEngine, ScalarEngine
 from mass_control.scenario import load_scenario
-from mass_sim.environment import current as current_module
 from mass_sim.environment.current import (
     CurrentConditions,
     CurrentField,
@@ -33,9 +32,9 @@ def sea_plants(sea_states, seeds):
             for sea_state, seed in zip(sea_states, seeds, strict=True)]
 
 
-def test_batch_current_equals_each_scalar_current_step_by_step(monkeypatch):
+def test_batch_current_equals_each_scalar_current_step_by_step():
     """Four presets' currents, a calm column, and one current kept against tight bounds so
-    that it is reflected often (the rarely taken branch)."""
+    that it is reflected often (the rarely taken branch): the same bits, step by step."""
     tight = CurrentConditions(GaussMarkovParameters(0.2, 0.3, 0.05, 0.15, 0.25),
                               GaussMarkovParameters(1.0, 2.0, 0.02, 0.5, 1.5))
 
@@ -46,19 +45,18 @@ def test_batch_current_equals_each_scalar_current_step_by_step(monkeypatch):
 
     fields, twins = currents(), currents()
     batch = BatchCurrent([*fields[:2], None, *fields[2:]])
-    reflections = []
-    reflect = current_module.reflect
-    monkeypatch.setattr(current_module, "reflect",
-                        lambda *args: reflections.append(args) or reflect(*args))
-    for _ in range(2500):  # past two blocks of 1024 normals
+    tight_speeds = []
+    for _ in range(2500):  # past two blocks of 1024 steps
         expected = [twin.velocity_ned() for twin in twins]
         expected.insert(2, (0.0, 0.0))
-        np.testing.assert_allclose(batch.north, [e[0] for e in expected], rtol=1e-14, atol=0)
-        np.testing.assert_allclose(batch.east, [e[1] for e in expected], rtol=1e-14, atol=0)
+        assert batch.north.tolist() == [e[0] for e in expected]
+        assert batch.east.tolist() == [e[1] for e in expected]
+        tight_speeds.append(float(np.hypot(batch.north[5], batch.east[5])))
         for twin in twins:
             twin.step()
         batch.step()
-    assert len(reflections) > 500  # the tight current met its bounds
+    # The tight current met both bounds (sigma 0.3 m/s against +-0.05) and stayed inside.
+    assert 0.15 - 1e-12 <= min(tight_speeds) < 0.151 and 0.249 < max(tight_speeds) <= 0.25 + 1e-12
 
 
 def test_batch_loads_equal_each_scalar_sampled_load_step_by_step():

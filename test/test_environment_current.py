@@ -105,3 +105,38 @@ def test_model_scale_current_is_the_full_scale_one_froude_scaled():
 def test_bad_gauss_markov_parameters_are_refused(kwargs):
     with pytest.raises(ConfigurationError):
         GaussMarkovParameters(**kwargs)
+
+
+def _python_process(parameters, dt_s, rng, samples):
+    """The bounded recursion in plain Python, one normal at a time from blocks of 1024 (the
+    first normal the stationary start), reflected by the Python ``reflect``."""
+    decay = math.exp(-parameters.mu_per_s * dt_s)
+    gain = parameters.sigma * math.sqrt(-math.expm1(-2.0 * parameters.mu_per_s * dt_s))
+    normals = []
+    values, deviation, reflections = [], None, 0
+    while len(values) < samples:
+        if not normals:
+            normals = rng.standard_normal(1024).tolist()[::-1]
+        normal = normals.pop()
+        deviation = parameters.sigma * normal if deviation is None else (
+            decay * deviation + gain * normal)
+        value = parameters.mean + deviation
+        if not parameters.lower <= value <= parameters.upper:
+            value = reflect(value, parameters.lower, parameters.upper)
+            deviation = value - parameters.mean
+            reflections += 1
+        values.append(value)
+    return values, reflections
+
+
+def test_the_compiled_blocks_are_the_python_recursion_bit_for_bit():
+    """Steps, takes of odd sizes and a series across block ends, against the recursion in
+    Python: every value equal, reflections included (tight bounds reflect most steps)."""
+    parameters = GaussMarkovParameters(0.2, 0.3, 0.05, 0.15, 0.25)
+    expected, reflections = _python_process(parameters, 0.001, np.random.default_rng(4), 5000)
+    compiled = GaussMarkovProcess(parameters, 0.001, np.random.default_rng(4))
+    got = [compiled.value] + [compiled.step() for _ in range(700)]
+    got += compiled.take(1500).tolist() + [compiled.step() for _ in range(3)]
+    got += compiled.series(5000 - len(got) + 1)[1:].tolist()
+    assert got == expected
+    assert reflections > 1000

@@ -23,6 +23,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from mass_sim.environment.scaling import FroudeScale
@@ -93,8 +94,10 @@ class GaussMarkovProcess:
     """One realisation of :class:`GaussMarkovParameters` sampled every ``dt_s`` [s].
 
     The first value is drawn from the stationary N(mean, sigma^2) (reflected into the
-    bounds), so a run has no start-up transient. One :meth:`step` costs one normal (drawn in
-    blocks of 1024 from ``rng``).
+    bounds), so a run has no start-up transient. Each step costs one normal, drawn in blocks
+    of 1024 from ``rng``; the values are computed a block at a time by a compiled loop
+    (:func:`_advance`, the recursion and the reflection in the order of their Python form),
+    so a step costs the interpreter a list pop.
     """
 
     def __init__(self, parameters: GaussMarkovParameters, dt_s: float,
@@ -105,67 +108,52 @@ class GaussMarkovProcess:
         self._rng = rng
         self._decay, self._noise = exact_discretisation(parameters.mu_per_s, parameters.sigma,
                                                         dt_s)
-        self._normals: list[float] = []
-        self._deviation = parameters.sigma * self._normal()
-        self.value = self._bounded()
+        normals = rng.standard_normal(_NORMALS_PER_BLOCK)
+        deviation = parameters.sigma * float(normals[0])
+        value = parameters.mean + deviation
+        if not parameters.lower <= value <= parameters.upper:
+            value = reflect(value, parameters.lower, parameters.upper)
+            deviation = value - parameters.mean
+        self.value = value
+        self._deviation = deviation  # at the last value computed (the end of the block ahead)
+        self._normals = normals[1:]  # not yet used
+        self._ahead: list[float] = []  # the next values, reversed (pop() takes them in order)
 
-    def _refill(self) -> None:
-        """The next block of normals, kept reversed so that pop() takes them in order."""
-        self._normals = self._rng.standard_normal(_NORMALS_PER_BLOCK)[::-1].tolist()
-
-    def _normal(self) -> float:
-        if not self._normals:
-            self._refill()
-        return self._normals.pop()
-
-    @property
-    def deviation(self) -> float:
-        """x = value - mean now (same unit as the mean)."""
-        return self._deviation
-
-    @property
-    def decay_and_noise(self) -> tuple[float, float]:
-        """(e^{-mu h}, sqrt(sigma^2 (1 - e^{-2 mu h}))): one step's decay and noise gain."""
-        return self._decay, self._noise
-
-    def take_normals(self, count: int) -> list[float]:
-        """The next ``count`` normals, in the order :meth:`step` would use them, consumed:
-        a caller that steps many processes together (``mass_control.batch``) draws the
-        same sequence. The process itself is not advanced."""
-        taken: list[float] = []
-        while len(taken) < count:
-            if not self._normals:
-                self._refill()
-            block = self._normals[-(count - len(taken)):]
-            del self._normals[-len(block):]
-            taken.extend(reversed(block))
-        return taken
-
-    def _bounded(self) -> float:
+    def take(self, count: int) -> np.ndarray:
+        """The values after each of the next ``count`` steps (consumed: :attr:`value` is the
+        last), as :meth:`step` would give them one by one."""
+        values = np.empty(count)
+        done = min(count, len(self._ahead))
+        if done:
+            values[:done] = self._ahead[:-done - 1:-1]
+            del self._ahead[-done:]
         p = self.parameters
-        value = p.mean + self._deviation
-        if not p.lower <= value <= p.upper:
-            value = reflect(value, p.lower, p.upper)
-            self._deviation = value - p.mean
-        return value
+        while done < count:
+            if not len(self._normals):
+                self._normals = self._rng.standard_normal(_NORMALS_PER_BLOCK)
+            used = min(count - done, len(self._normals))
+            self._deviation = _advance(self._deviation, self._decay, self._noise,
+                                       self._normals[:used], p.mean, p.lower, p.upper,
+                                       values[done:done + used])
+            self._normals = self._normals[used:]
+            done += used
+        if count:
+            self.value = float(values[-1])
+        return values
 
     def step(self) -> float:
-        """Advance one ``dt_s`` and return the new value. Pure Python, no numpy call."""
-        normals = self._normals
-        normal = normals.pop() if normals else self._normal()
-        # x_{k+1} = e^{-mu h} x_k + sqrt(sigma^2 (1 - e^{-2 mu h})) n_k (Fossen sec. 10.3, exact)
-        self._deviation = self._decay * self._deviation + self._noise * normal
-        self.value = self._bounded()
+        """Advance one ``dt_s`` and return the new value."""
+        ahead = self._ahead
+        if not ahead:
+            self._ahead = ahead = self.take(_NORMALS_PER_BLOCK)[::-1].tolist()
+        self.value = ahead.pop()
         return self.value
 
     def series(self, samples: int) -> np.ndarray:
         """The current value followed by ``samples - 1`` steps, as an array."""
-        out = np.empty(samples)
-        if samples:
-            out[0] = self.value
-        for k in range(1, samples):
-            out[k] = self.step()
-        return out
+        if not samples:
+            return np.empty(0)
+        return np.concatenate(([self.value], self.take(samples - 1)))
 
 
 @dataclass(frozen=True)
@@ -190,8 +178,9 @@ class CurrentConditions:
 class CurrentField:
     """A realised current: speed and direction advanced together every ``dt_s`` [s].
 
-    ``rngs`` are two independent generators (speed, direction). :meth:`step` costs 0.45 us
-    (min of 7 x 20000 steps, ``python -m bench.environment_step``, 2026-12-14).
+    ``rngs`` are two independent generators (speed, direction). The velocity is computed a
+    block of steps at a time with the processes' values (:meth:`take_velocities`), so that
+    :meth:`step` costs a list pop (``python -m bench.environment_step``).
     """
 
     def __init__(self, conditions: CurrentConditions, dt_s: float,
@@ -199,16 +188,59 @@ class CurrentField:
         self.conditions = conditions
         self.speed = GaussMarkovProcess(conditions.speed, dt_s, rngs[0])
         self.direction = GaussMarkovProcess(conditions.direction, dt_s, rngs[1])
+        self._now = tuple(_velocities(np.array([self.speed.value]),
+                                      np.array([self.direction.value]))[0].tolist())
+        self._ahead: list[tuple[float, float]] = []  # reversed, as the processes'
 
-    def step(self) -> tuple[float, float]:
-        """Advance one step: (speed [m/s], direction going to [rad])."""
-        return self.speed.step(), self.direction.step()
+    def take_velocities(self, count: int) -> np.ndarray:
+        """(north, east) [m/s] after each of the next ``count`` steps, (count, 2), consumed
+        (a caller that steps many currents together, ``mass_control.batch``, takes them in
+        blocks; :meth:`velocity_ned` then lags behind: do not mix the two)."""
+        return _velocities(self.speed.take(count), self.direction.take(count))
+
+    def step(self) -> None:
+        """Advance one step."""
+        ahead = self._ahead
+        if not ahead:
+            block = self.take_velocities(_NORMALS_PER_BLOCK)[::-1]
+            self._ahead = ahead = list(map(tuple, block.tolist()))
+        self._now = ahead.pop()
 
     def velocity_ned(self) -> tuple[float, float]:
-        """(north, east) current velocity [m/s] now."""
-        speed, direction = self.speed.value, self.direction.value
-        return (speed * math.cos(direction), speed * math.sin(direction))
+        """(north, east) current velocity [m/s] now: V_c (cos beta_c, sin beta_c)."""
+        return self._now
 
     def series(self, samples: int) -> tuple[np.ndarray, np.ndarray]:
-        """(speed, direction) over ``samples`` steps, the first being the current values."""
+        """(speed, direction) over ``samples`` steps, the first being the current values (of
+        a field not stepped yet)."""
         return self.speed.series(samples), self.direction.series(samples)
+
+
+_compiled = numba.njit(cache=True, nogil=True)
+_reflect = _compiled(reflect)  # the same source, compiled
+
+
+@_compiled
+def _advance(deviation: float, decay: float, noise: float, normals: np.ndarray, mean: float,
+             lower: float, upper: float, values: np.ndarray) -> float:
+    """``values[k]``: the process after the step taking ``normals[k]``, from ``deviation``;
+    the deviation after the last."""
+    for k in range(normals.shape[0]):
+        # x_{k+1} = e^{-mu h} x_k + sqrt(sigma^2 (1 - e^{-2 mu h})) n_k (Fossen sec. 10.3, exact)
+        deviation = decay * deviation + noise * normals[k]
+        value = mean + deviation
+        if not lower <= value <= upper:
+            value = _reflect(value, lower, upper)
+            deviation = value - mean
+        values[k] = value
+    return deviation
+
+
+@_compiled
+def _velocities(speeds: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """(north, east) = V_c (cos beta_c, sin beta_c) of each pair, (count, 2) [m/s]."""
+    out = np.empty((speeds.shape[0], 2))
+    for k in range(speeds.shape[0]):
+        out[k, 0] = speeds[k] * math.cos(directions[k])
+        out[k, 1] = speeds[k] * math.sin(directions[k])
+    return out
