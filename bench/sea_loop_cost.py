@@ -11,16 +11,18 @@ which is what the path itself costs; one more row evaluates the whole sea's wave
 every step (``load_interval_s: 0``) instead of on its 5 ms grid. CPU time of the process
 per step, the minimum over the repeats, the rows run in turn in every repeat (so all meet
 the same load from other work); the building of the plant (tables, heading grid) is outside
-the timing. The last column is the excess over calm against the 10 us budget of issue 10.
+the timing. The excess over calm is set against the 10 us budget of issue 10, as the
+difference of the minima and as the median of the differences paired within a repeat (the
+less sensitive to a slow stretch of the machine).
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
 import os
 import platform
+import statistics
 import time
 
 from mass_control.offline.closed_loop import run_closed_loop
@@ -75,18 +77,21 @@ def main() -> None:
     parser.add_argument("--law", default="ast_tde")
     args = parser.parse_args()
     scenarios = [(row[0], _scenario(*row[1:])) for row in ROWS]
-    best = [math.inf] * len(scenarios)
+    runs: list[list[float]] = [[] for _ in scenarios]
     for _ in range(args.repeats):
         for index, (_, scenario) in enumerate(scenarios):
-            best[index] = min(best[index], _cpu_us_per_step(scenario, args.law, args.steps))
+            runs[index].append(_cpu_us_per_step(scenario, args.law, args.steps))
     print(f"python {platform.python_version()}, {os.cpu_count()} cores, load average "
           f"{os.getloadavg()[0]:.2f}; {args.law}, {args.steps} steps, CPU time, min of "
-          f"{args.repeats}")
-    print("| loop | us per step | over calm | over calm / 10 us budget |")
-    print("| --- | --- | --- | --- |")
-    for (name, _), us in zip(scenarios, best, strict=True):
-        extra = us - best[0]
-        print(f"| {name} | {us:.2f} | {extra:+.2f} | {extra / BUDGET_US:.2f} |")
+          f"{args.repeats}; the last column: the median over the repeats of the row's excess "
+          "over the calm run of the same repeat")
+    print("| loop | us per step | over calm | over calm / 10 us budget | median paired excess |")
+    print("| --- | --- | --- | --- | --- |")
+    for (name, _), times in zip(scenarios, runs, strict=True):
+        extra = min(times) - min(runs[0])
+        paired = statistics.median(t - calm for t, calm in zip(times, runs[0], strict=True))
+        print(f"| {name} | {min(times):.2f} | {extra:+.2f} | {extra / BUDGET_US:.2f} | "
+              f"{paired:+.2f} |")
 
 
 if __name__ == "__main__":

@@ -123,7 +123,8 @@ def _step_on_odometry(limited: LimitedLaw, heading: HeadingContinuity, sensor: S
     else:
         eta, eta_dot, psi_d = heading.measure_noisy(measured, noise, reference[0][2])
     position_d = reference[0]
-    reference = ((position_d[0], position_d[1], psi_d), *reference[1:])
+    if psi_d != position_d[2]:  # the desired yaw continued by whole turns
+        reference = ((position_d[0], position_d[1], psi_d), *reference[1:])
     tau = limited.step(stamp_ns, eta, eta_dot, reference)
     heading.commit(eta[2], psi_d)
     return tau
