@@ -30,7 +30,7 @@ from mass_sim.config_files import config_directory
 from mass_sim.validation import ConfigurationError
 
 AXES = ("x", "y", "psi")
-MIN_BATCH = 16  # BatchEngine: smaller batches run faster in the scalar loop (bench)
+MIN_BATCH = 8  # BatchEngine: smaller batches run faster in the scalar loop (bench)
 # BatchEngine: scenarios in a sea per batch at most. Each holds its hull's wave and drift
 # coefficients on 360 headings, 7 MB at 200 components (HullLoads): a batch of 256 peaks at
 # 2.1 GB (docs/performance.md).
@@ -179,8 +179,8 @@ class BatchEngine(ScalarEngine):
     :func:`unsupported_reason`) stepped together, one
     batch per step, duration, odometry rate and load interval (laws mixed; batches in a
     sea split into ``max_sea_batch`` at most, for memory); the others, and batches of fewer
-    than ``min_batch`` cases (where numpy's per-call cost makes the batch slower than the
-    scalar loop, docs/performance.md), one by one by the scalar loop. Rows in the cases'
+    than ``min_batch`` cases (where the batch's numpy calls per step make it slower than
+    the scalar loop, docs/performance.md), one by one by the scalar loop. Rows in the cases'
     order; a batched row's ``wall_s`` is its batch's wall time divided by the batch's size."""
 
     def __init__(self, min_batch: int = MIN_BATCH, max_sea_batch: int = MAX_SEA_BATCH) -> None:
