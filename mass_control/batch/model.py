@@ -1,4 +1,5 @@
-"""The ship model of Eq. 2-3 (:class:`mass_sim.model.ShipModel`) for N vessels at once.
+"""The ship model of Eq. 2-3 (:class:`mass_sim.model.ShipModel`) for N vessels at once, as the
+batch laws use it (the nominal forces and the inertia; the plant runs the scalar kernels).
 
 Every method takes cos and sin of the yaw (computed once by the caller) and (N,) columns,
 and repeats the scalar fast paths' operations in their order, so a column equals the scalar
