@@ -41,8 +41,9 @@ class BatchHullLoads:
         self.n = len(loads)
         self.members = np.asarray([j for j, load in enumerate(loads) if load is not None],
                                   dtype=np.int64)
+        self.hulls = [load.loads for load in present]  # each member's HullLoads
         self._memories = np.zeros((len(present), MEMORY))  # each member's stencil
-        arrays = [load.loads.arrays for load in present]
+        arrays = [hull.arrays for hull in self.hulls]
         self._harmonics = List([harmonics for harmonics, _, _ in arrays])
         self._tables = List([table for _, table, _ in arrays])
         self._winds = List([wind for _, _, wind in arrays])
