@@ -56,6 +56,7 @@ def main() -> None:
     print("N | calm scenario-steps/s | sea scenario-steps/s (with set-up) | set-up s | "
           "sea us/scenario-step (run only) | parts_into us one hull | cycling N hulls | "
           "nodes per step | wave part us/scenario-step")
+    BatchSea([scenarios(1, args.sea_state)[0].plant.build_plant()])  # kernels load once
     for n in sizes:
         calm = scenarios(n, None)
         started = time.perf_counter()
@@ -63,7 +64,7 @@ def main() -> None:
         calm_rate = n * steps / (time.perf_counter() - started)
         sea = scenarios(n, args.sea_state)
         started = time.perf_counter()
-        built = BatchSea([sc.plant for sc in sea])
+        built = BatchSea([sc.plant.build_plant() for sc in sea])
         setup_s = time.perf_counter() - started
         parts_us(built.loads.hulls[:1], False)  # the compiled kernels load once a process
         one, cycling = parts_us(built.loads.hulls, False), parts_us(built.loads.hulls, True)

@@ -70,7 +70,7 @@ def measurement_from_odometry(sample: OdometrySample,
 
 _compiled = numba.njit(cache=True, nogil=True)
 _quaternion_to_yaw = _compiled(quaternion_to_yaw)  # the same source, compiled
-unwrap_yaw_of = _compiled(unwrap_yaw)  # the same source, compiled (the batch core calls it too)
+unwrap_yaw_of = _compiled(unwrap_yaw)  # the same source, compiled (the heading kernel calls it)
 _earth_from_body = _compiled(earth_from_body)
 _body_from_earth = _compiled(body_from_earth)
 _yaw_to_quaternion = _compiled(yaw_to_quaternion)

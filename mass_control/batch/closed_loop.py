@@ -37,8 +37,6 @@ from mass_control.laws.parameters import LawParameters
 from mass_control.laws.registry import law_entry
 from mass_control.offline.sampling import SampleSchedule
 from mass_control.scenario import Scenario
-from mass_sim.disturbance import disturbance_from_mapping
-from mass_sim.model import ShipModel
 from mass_sim.timing import NANOSECONDS, stamp_to_seconds
 from mass_sim.validation import ConfigurationError
 
@@ -155,12 +153,9 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
         raise ConfigurationError("the scenarios of a batch must share dt_s, one law each")
     params = _parameters(scenarios, laws)
     coriolis = [sc.plant.coriolis for sc in scenarios]
-    true_vessels = [sc.plant.vessel.scaled(sc.plant.inertia_factor, sc.plant.damping_factor)
-                    for sc in scenarios]
-    plant = BatchPlant([ShipModel(vessel, form) for vessel, form in zip(true_vessels, coriolis)],
-                       [disturbance_from_mapping(sc.plant.disturbance, vessel)
-                        for sc, vessel in zip(scenarios, true_vessels)])
-    sea = BatchSea.of([sc.plant for sc in scenarios])
+    scalar_plants = [sc.plant.build_plant() for sc in scenarios]  # true model, disturbance, sea
+    plant = BatchPlant([p.model for p in scalar_plants], [p.disturbance for p in scalar_plants])
+    sea = BatchSea.of(scalar_plants)
     sensors = BatchSensors.of(scenarios, dt_s)
     controller = BatchController(params, [sc.plant.vessel for sc in scenarios], coriolis,
                                  [sc.command_limits for sc in scenarios])

@@ -28,7 +28,6 @@ class BatchShipModel:
         self.m11 = _column([p.m11 for p in vessels])
         self.m22 = _column([p.m22 for p in vessels])
         self.m23 = _column([p.m23 for p in vessels])
-        self.m32 = _column([p.m32 for p in vessels])
         self.m33 = _column([p.m33 for p in vessels])
         self.neg_m22 = -self.m22
         self.neg_m23 = -self.m23
@@ -38,11 +37,6 @@ class BatchShipModel:
         linear = np.asarray([[getattr(p, name) for name in ("d22", "d23", "d32", "d33")]
                              for p in vessels], dtype=float)  # (N, 4, 3)
         self.d_linear = linear.transpose(2, 1, 0).copy()  # (3 coefficients, 4, N)
-        determinant = [p.m22 * p.m33 - p.m23 * p.m23 for p in vessels]
-        self.inv_m11 = _column([1.0 / p.m11 for p in vessels])
-        self.inv_22 = _column([p.m33 / det for p, det in zip(vessels, determinant)])
-        self.inv_23 = _column([-p.m23 / det for p, det in zip(vessels, determinant)])
-        self.inv_33 = _column([p.m22 / det for p, det in zip(vessels, determinant)])
         printed = np.asarray([form == "printed" for form in coriolis])
         self.printed = printed if printed.any() else None
 
@@ -76,11 +70,6 @@ class BatchShipModel:
     def inertia_times(self, c: np.ndarray, s: np.ndarray, a: Columns) -> Columns:
         """M(eta) @ a = J M_sym J^T a for earth-frame columns ``a``."""
         return _rotated_symmetric_times(c, s, a, self.m11, self.m22, self.m23, self.m33)
-
-    def inverse_inertia_times(self, c: np.ndarray, s: np.ndarray, g: Columns) -> Columns:
-        """M(eta)^-1 @ g = J M_sym^-1 J^T g: the acceleration of a net force ``g``."""
-        return _rotated_symmetric_times(c, s, g, self.inv_m11, self.inv_22, self.inv_23,
-                                        self.inv_33)
 
 
 def _rotated_symmetric_times(c: np.ndarray, s: np.ndarray, a: Columns, d11: np.ndarray,

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 import numba
 import numpy as np
 
-from mass_sim.disturbance import Disturbance, force_of
+from mass_sim.disturbance import Disturbance, NoDisturbance, force_of
 from mass_sim.model import ShipModel
 from mass_sim.plant import advance_of
 
@@ -34,7 +34,7 @@ class BatchPlant:
     def __init__(self, models: Sequence[ShipModel], disturbances: Sequence[Disturbance]) -> None:
         self.models = np.stack([model.parameters for model in models])
         self.disturbances = np.stack([disturbance.parameters for disturbance in disturbances])
-        self.has_disturbance = bool(self.disturbances[:, 0].any())  # any kind but none
+        self.has_disturbance = not all(isinstance(d, NoDisturbance) for d in disturbances)
         n = len(self.models)
         self.current: np.ndarray | None = None
         self.with_current = np.zeros(n, dtype=bool)

@@ -14,25 +14,24 @@ import numpy as np
 from mass_control.batch.current import BatchCurrent
 from mass_control.batch.hull_loads import BatchHullLoads
 from mass_control.batch.plant import BatchPlant
-from mass_sim.scenario import PlantScenario
+from mass_sim.plant import Plant
 
 
 class BatchSea:
     """Current and U_env of the scenarios in a sea (the others calm)."""
 
-    def __init__(self, scenarios: Sequence[PlantScenario]) -> None:
-        plants = [None if sc.environment.is_calm else sc.build_plant() for sc in scenarios]
-        self.current = BatchCurrent([None if p is None else p.environment.current
+    def __init__(self, plants: Sequence[Plant]) -> None:
+        self.current = BatchCurrent([None if p.environment is None else p.environment.current
                                      for p in plants])
-        loads = [None if p is None else p.loads for p in plants]
+        loads = [p.loads for p in plants]
         self.loads = None if all(load is None for load in loads) else BatchHullLoads(loads)
 
     @staticmethod
-    def of(scenarios: Sequence[PlantScenario]) -> BatchSea | None:
-        """The sea of ``scenarios``, or None when every one is calm."""
-        if all(sc.environment.is_calm for sc in scenarios):
+    def of(plants: Sequence[Plant]) -> BatchSea | None:
+        """The sea of the scenarios' scalar ``plants``, or None when every one is calm."""
+        if all(p.environment is None for p in plants):
             return None
-        return BatchSea(scenarios)
+        return BatchSea(plants)
 
     def prepare_step(self, plant: BatchPlant, t_s: float, state: np.ndarray, dt_s: float,
                      alive: np.ndarray) -> np.ndarray | None:

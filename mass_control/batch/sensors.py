@@ -9,7 +9,7 @@ with the column's latency d:
 
 or nothing: the sample is lost (the column's dropout process at step k) or k < d. Then the
 odometry round trip and the heading's continuity, per column with the scalar code's own
-compiled kernels (:func:`mass_sim.measurement.noisy_pose`, ``unwrap_yaw``): psi_m to the
+compiled kernel (:func:`mass_control.controller.heading.continued_noisy_pose`): psi_m to the
 quaternion and back, unwrapped against the column's last received measured yaw (before its
 first sample, against the desired yaw), eta_dot_m = J(psi)(u_m, v_m, r_m); the desired yaw
 unwrapped against the last received sample's
@@ -29,8 +29,8 @@ from collections.abc import Sequence
 import numba
 import numpy as np
 
+from mass_control.controller.heading import continued_noisy_pose
 from mass_control.scenario import Scenario
-from mass_sim.measurement import noisy_pose, unwrap_yaw_of
 from mass_sim.sensors.model import BLOCK_STEPS
 
 
@@ -112,21 +112,18 @@ def _odometry_columns(state: np.ndarray, noise: np.ndarray, desired_yaw: np.ndar
                       received: np.ndarray, measured_yaws: np.ndarray,
                       desired_yaws: np.ndarray, received_any: np.ndarray, eta: np.ndarray,
                       eta_dot: np.ndarray, psi_d: np.ndarray) -> None:
-    """Per column j: the desired yaw continued (``HeadingContinuity.desired``), the noisy
-    odometry of ``state[:, j]`` with ``noise[j]`` read back against the anchor
-    (``HeadingContinuity.anchor``) into ``eta``, ``eta_dot``, ``psi_d``, and, where
-    ``received``, both yaws committed."""
+    """Per column j, the controller core's reading (:func:`continued_noisy_pose`, both yaws
+    held once the column received a sample) of the noisy odometry of ``state[:, j]`` with
+    ``noise[j]`` into ``eta``, ``eta_dot``, ``psi_d``; where ``received``, both yaws
+    committed."""
     for j in range(state.shape[1]):
-        desired = (unwrap_yaw_of(desired_yaws[j], desired_yaw[j]) if received_any[j]
-                   else desired_yaw[j])
-        anchor = measured_yaws[j] if received_any[j] else desired
-        pose, velocity = noisy_pose(
+        held = received_any[j]
+        x, y, psi, x_dot, y_dot, r, desired = continued_noisy_pose(
             (state[0, j], state[1, j], state[2, j], state[3, j], state[4, j], state[5, j]),
             (noise[j, 0], noise[j, 1], noise[j, 2], noise[j, 3], noise[j, 4], noise[j, 5]),
-            anchor)
-        for i in range(3):
-            eta[i, j] = pose[i]
-            eta_dot[i, j] = velocity[i]
+            desired_yaw[j], desired_yaws[j], held, measured_yaws[j], held)
+        eta[0, j], eta[1, j], eta[2, j] = x, y, psi
+        eta_dot[0, j], eta_dot[1, j], eta_dot[2, j] = x_dot, y_dot, r
         psi_d[j] = desired
         if received[j]:
-            measured_yaws[j], desired_yaws[j], received_any[j] = pose[2], desired, True
+            measured_yaws[j], desired_yaws[j], received_any[j] = psi, desired, True

@@ -42,7 +42,7 @@ class HeadingContinuity:
         self._desired: float | None = None
         # Load the compiled reading now (once a process, from numba's cache), so that no
         # sample of a realtime controller pays it.
-        _continued_noisy_pose((0.0,) * 6, (0.0,) * 6, 0.0, 0.0, False, 0.0, False)
+        continued_noisy_pose((0.0,) * 6, (0.0,) * 6, 0.0, 0.0, False, 0.0, False)
         measurement_from_odometry(OdometrySample(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0),
                                   0.0)
 
@@ -73,7 +73,7 @@ class HeadingContinuity:
         its ``noise`` (:meth:`SensorModel.inputs`), without building the sample: the same
         bits in one compiled call (:meth:`desired`, :meth:`anchor` and :func:`noisy_pose`)."""
         measured, desired = self._measured, self._desired
-        x, y, psi, x_dot, y_dot, r, psi_d = _continued_noisy_pose(
+        x, y, psi, x_dot, y_dot, r, psi_d = continued_noisy_pose(
             state, noise, desired_yaw, 0.0 if desired is None else desired, desired is not None,
             0.0 if measured is None else measured, measured is not None)
         return (x, y, psi), (x_dot, y_dot, r), psi_d
@@ -84,13 +84,14 @@ class HeadingContinuity:
 
 
 @numba.njit(cache=True, nogil=True)
-def _continued_noisy_pose(state: State, noise: tuple[float, ...], desired_yaw: float,
+def continued_noisy_pose(state: State, noise: tuple[float, ...], desired_yaw: float,
                           previous_desired: float, has_desired: bool,
                           previous_measured: float,
                           has_measured: bool) -> tuple[float, ...]:
     """:meth:`HeadingContinuity.measure_noisy` on its yaws (each with whether it is held):
     (x, y, psi, x_dot, y_dot, psi_dot, psi_d), flat, so that the interpreter unpacks one
-    tuple (building the nested ones cost the offline loop about 2.5 us a sample)."""
+    tuple (building the nested ones cost the offline loop about 2.5 us a sample); the batch
+    core calls it per column."""
     psi_d = unwrap_yaw_of(previous_desired, desired_yaw) if has_desired else desired_yaw
     anchor = previous_measured if has_measured else psi_d
     (x, y, psi), (x_dot, y_dot, r) = noisy_pose(state, noise, anchor)
