@@ -81,6 +81,7 @@ def bench(preset: str, law: str, sizes: Sequence[int], duration_s: float,
     batch rate and its ratio to the scalar one; ``sensors``: a preset for every run."""
     scenario = load_scenario(preset, {"sea_state": sea_state, "sensors": sensors})
     scalar_rate(scenario, law, WARM_UP_S, rate_hz)  # the compiled kernels load once a process
+    batch_rate(scenario, law, 2, WARM_UP_S, rate_hz)  # and the batch's (its typed lists 0.8 s)
     scalar = scalar_rate(scenario, law, duration_s, rate_hz)
     rate = "every step" if rate_hz is None else f"{rate_hz:g} Hz"
     sea = "calm" if sea_state is None else f"sea state {sea_state}"
