@@ -306,7 +306,7 @@ def test_the_offline_loops_compiled_reading_is_the_cores_reading_of_the_message_
         noise = tuple(rng.normal(0.0, [0.5, 0.5, 1.5, 0.05, 0.05, 0.01]).tolist())
         desired = 0.01 * k + float(rng.normal(0.0, 0.5))
         expected = core.measure(OdometrySample(*noisy_fields(state, noise)), desired)
-        assert offline.measure_noisy(state, noise, desired) == expected
+        assert offline.measure_noisy(state, np.asarray([noise]), 0, desired) == expected
         eta, _, psi_d = expected
         if started:
             assert abs(eta[2] - psi_d) <= math.pi

@@ -100,7 +100,7 @@ class BatchSensors:
         if self._losses or step < self._longest:
             received = ~self._lost[:, offset] & (step >= self.latency)
         eta, eta_dot, psi_d = np.empty((3, self._n)), np.empty((3, self._n)), np.empty(self._n)
-        _odometry_columns(state, self._noise[:, offset],
+        _odometry_columns(state, self._noise, offset,
                           np.broadcast_to(desired_yaw, (self._n,)),
                           self._all if received is None else received, self._measured_yaw,
                           self._desired_yaw, self._received_any, eta, eta_dot, psi_d)
@@ -108,20 +108,19 @@ class BatchSensors:
 
 
 @numba.njit(cache=True, nogil=True)
-def _odometry_columns(state: np.ndarray, noise: np.ndarray, desired_yaw: np.ndarray,
+def _odometry_columns(state: np.ndarray, noise: np.ndarray, row: int, desired_yaw: np.ndarray,
                       received: np.ndarray, measured_yaws: np.ndarray,
                       desired_yaws: np.ndarray, received_any: np.ndarray, eta: np.ndarray,
                       eta_dot: np.ndarray, psi_d: np.ndarray) -> None:
     """Per column j, the controller core's reading (:func:`continued_noisy_pose`, both yaws
     held once the column received a sample) of the noisy odometry of ``state[:, j]`` with
-    ``noise[j]`` into ``eta``, ``eta_dot``, ``psi_d``; where ``received``, both yaws
+    ``noise[j, row]`` into ``eta``, ``eta_dot``, ``psi_d``; where ``received``, both yaws
     committed."""
     for j in range(state.shape[1]):
         held = received_any[j]
         x, y, psi, x_dot, y_dot, r, desired = continued_noisy_pose(
             (state[0, j], state[1, j], state[2, j], state[3, j], state[4, j], state[5, j]),
-            (noise[j, 0], noise[j, 1], noise[j, 2], noise[j, 3], noise[j, 4], noise[j, 5]),
-            desired_yaw[j], desired_yaws[j], held, measured_yaws[j], held)
+            noise[j], row, desired_yaw[j], desired_yaws[j], held, measured_yaws[j], held)
         eta[0, j], eta[1, j], eta[2, j] = x, y, psi
         eta_dot[0, j], eta_dot[1, j], eta_dot[2, j] = x_dot, y_dot, r
         psi_d[j] = desired

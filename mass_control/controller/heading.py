@@ -18,6 +18,7 @@ so that offline, lockstep and a bag give the same errors.
 from __future__ import annotations
 
 import numba
+import numpy as np
 
 from mass_sim.integrator import State
 from mass_sim.kinematics import TWO_PI, Vec3, unwrap_yaw
@@ -42,7 +43,7 @@ class HeadingContinuity:
         self._desired: float | None = None
         # Load the compiled reading now (once a process, from numba's cache), so that no
         # sample of a realtime controller pays it.
-        continued_noisy_pose((0.0,) * 6, (0.0,) * 6, 0.0, 0.0, False, 0.0, False)
+        continued_noisy_pose((0.0,) * 6, np.zeros((1, 6)), 0, 0.0, 0.0, False, 0.0, False)
         measurement_from_odometry(OdometrySample(0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0),
                                   0.0)
 
@@ -67,15 +68,16 @@ class HeadingContinuity:
         eta, eta_dot = measurement_from_odometry(sample, self.anchor(psi_d))
         return eta, eta_dot, psi_d
 
-    def measure_noisy(self, state: tuple[float, ...], noise: tuple[float, ...],
+    def measure_noisy(self, state: tuple[float, ...], noise_rows: np.ndarray, row: int,
                       desired_yaw: float) -> tuple[Vec3, Vec3, float]:
         """:meth:`measure` of the odometry a sensor model makes from the true ``state`` and
-        its ``noise`` (:meth:`SensorModel.inputs`), without building the sample: the same
-        bits in one compiled call (:meth:`desired`, :meth:`anchor` and :func:`noisy_pose`)."""
+        the noise ``noise_rows[row]`` (:meth:`SensorModel.inputs`), without building the
+        sample: the same bits in one compiled call (:meth:`desired`, :meth:`anchor` and
+        :func:`noisy_pose`)."""
         measured, desired = self._measured, self._desired
         x, y, psi, x_dot, y_dot, r, psi_d = continued_noisy_pose(
-            state, noise, desired_yaw, 0.0 if desired is None else desired, desired is not None,
-            0.0 if measured is None else measured, measured is not None)
+            state, noise_rows, row, desired_yaw, 0.0 if desired is None else desired,
+            desired is not None, 0.0 if measured is None else measured, measured is not None)
         return (x, y, psi), (x_dot, y_dot, r), psi_d
 
     def commit(self, measured_yaw: float, desired_yaw: float) -> None:
@@ -84,15 +86,17 @@ class HeadingContinuity:
 
 
 @numba.njit(cache=True, nogil=True)
-def continued_noisy_pose(state: State, noise: tuple[float, ...], desired_yaw: float,
+def continued_noisy_pose(state: State, noise_rows: np.ndarray, row: int, desired_yaw: float,
                           previous_desired: float, has_desired: bool,
                           previous_measured: float,
                           has_measured: bool) -> tuple[float, ...]:
-    """:meth:`HeadingContinuity.measure_noisy` on its yaws (each with whether it is held):
-    (x, y, psi, x_dot, y_dot, psi_dot, psi_d), flat, so that the interpreter unpacks one
-    tuple (building the nested ones cost the offline loop about 2.5 us a sample); the batch
-    core calls it per column."""
+    """:meth:`HeadingContinuity.measure_noisy` on its yaws (each with whether it is held),
+    the noise being ``noise_rows[row]``: (x, y, psi, x_dot, y_dot, psi_dot, psi_d), flat, so
+    that the interpreter unpacks one tuple (building the nested ones cost the offline loop
+    about 2.5 us a sample); the batch core calls it per column."""
     psi_d = unwrap_yaw_of(previous_desired, desired_yaw) if has_desired else desired_yaw
     anchor = previous_measured if has_measured else psi_d
-    (x, y, psi), (x_dot, y_dot, r) = noisy_pose(state, noise, anchor)
+    n = noise_rows[row]
+    (x, y, psi), (x_dot, y_dot, r) = noisy_pose(state, (n[0], n[1], n[2], n[3], n[4], n[5]),
+                                                anchor)
     return x, y, psi, x_dot, y_dot, r, psi_d

@@ -117,11 +117,12 @@ def _step_on_odometry(limited: LimitedLaw, heading: HeadingContinuity, sensor: S
     inputs = sensor.inputs(step, state)
     if inputs is None:
         return tau
-    measured, noise = inputs
-    if noise is None:
+    measured, row = inputs
+    if row is None:
         eta, eta_dot, psi_d = heading.measure(odometry_from_state(measured), reference[0][2])
     else:
-        eta, eta_dot, psi_d = heading.measure_noisy(measured, noise, reference[0][2])
+        eta, eta_dot, psi_d = heading.measure_noisy(measured, sensor.noise_rows, row,
+                                                    reference[0][2])
     position_d = reference[0]
     if psi_d != position_d[2]:  # the desired yaw continued by whole turns
         reference = ((position_d[0], position_d[1], psi_d), *reference[1:])

@@ -134,7 +134,9 @@ class SensorModel:
         self.noise = SensorNoise(p, dt_s, sequence) if p.has_noise else None
         self._block_start = -BLOCK_STEPS  # blocks are drawn when a step first needs one
         self._lost: tuple[bool, ...] | list[bool] = _NEVER_LOST
-        self._noise: list[tuple[float, ...]] = []
+        #: The noise of the steps of the current block, (BLOCK_STEPS, 6) [m, m, rad, m/s,
+        #: m/s, rad/s] (see :meth:`inputs`); None without noise.
+        self.noise_rows: np.ndarray | None = None
         # Load the compiled sample now (once a process), so that no published sample pays it.
         noisy_fields((0.0,) * 6, (0.0,) * 6)
 
@@ -147,15 +149,18 @@ class SensorModel:
         inputs = self.inputs(step, state)
         if inputs is None:
             return None
-        measured, noise = inputs
-        if noise is None:
+        measured, row = inputs
+        if row is None:
             return odometry_from_state(measured)
-        return OdometrySample._make(noisy_fields(measured, noise))
+        return OdometrySample._make(noisy_fields(measured, tuple(self.noise_rows[row].tolist())))
 
-    def inputs(self, step: int, state: State) -> tuple[State, tuple[float, ...] | None] | None:
+    def inputs(self, step: int, state: State) -> tuple[State, int | None] | None:
         """What :meth:`measure` makes the sample of ``step`` from: the true state it measures
-        (``latency_steps`` old) and the step's noise (north, east, heading, surge, sway, yaw
-        rate; None without noise); None where :meth:`measure` gives None."""
+        (``latency_steps`` old) and the row of :attr:`noise_rows` that holds the step's noise
+        (north, east, heading, surge, sway, yaw rate; None without noise), valid until the
+        next call; None where :meth:`measure` gives None. The noise stays an array, so that
+        a compiled reader takes it without a Python tuple per step (converting each block to
+        tuples cost the offline loop 0.5-1 us a step)."""
         if self._perfect:
             return state, None
         offset = step - self._block_start
@@ -164,7 +169,7 @@ class SensorModel:
         measured = self._delayed(step, state) if self._latency else state
         if measured is None or self._lost[offset]:
             return None
-        return measured, None if self.noise is None else self._noise[offset]
+        return measured, None if self.noise is None else offset
 
     def record(self, step: int, state: State) -> None:
         """Keep the true state of a step that is not published, for a later sample to measure
@@ -199,7 +204,7 @@ class SensorModel:
         if self.losses is not None:
             self._lost = self.losses.block(BLOCK_STEPS)
         if self.noise is not None:
-            self._noise = list(map(tuple, self.noise.block(BLOCK_STEPS).tolist()))
+            self.noise_rows = self.noise.block(BLOCK_STEPS)
 
 
 class SensorNoise:
