@@ -57,6 +57,7 @@ class ShipModel:
         # Load the compiled paths now (about 0.2 s once a process, from numba's cache), so
         # that no sample of a realtime controller pays it.
         self.nominal_forces(0.0, (0.0, 0.0, 0.0))
+        self.inertia_times(0.0, (0.0, 0.0, 0.0))
         self.acceleration(0.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
 
     def damping_coefficients(self, u: float, v: float, r: float) -> tuple[float, ...]:
@@ -115,14 +116,7 @@ class ShipModel:
 
     def inertia_times(self, psi: float, a: Vec3) -> Vec3:
         """M(eta) @ a = J M_sym J^T a, for an earth-frame acceleration-like vector ``a``."""
-        p = self.vessel
-        c, s = math.cos(psi), math.sin(psi)
-        ab_x = c * a[0] + s * a[1]
-        ab_y = -s * a[0] + c * a[1]
-        fb_x = p.m11 * ab_x
-        fb_y = p.m22 * ab_y + p.m23 * a[2]
-        fb_n = p.m23 * ab_y + p.m33 * a[2]
-        return (c * fb_x - s * fb_y, s * fb_x + c * fb_y, fb_n)
+        return inertia_times_of(self.parameters, psi, a[0], a[1], a[2])
 
     def acceleration(self, psi: float, eta_dot: Vec3, force: Vec3,
                      current_earth: Vec3 | None = None) -> Vec3:
@@ -186,18 +180,32 @@ def nominal_forces_of(p: np.ndarray, psi: float, xd: float, yd: float, r: float,
 
 
 @_compiled
+def _turned_symmetric(p: np.ndarray, k11: int, k22: int, k23: int, k33: int, psi: float,
+                      a_x: float, a_y: float, a_n: float) -> Vec3:
+    """J(psi) S J(psi)^T a for the symmetric S = [[s11, 0, 0], [0, s22, s23], [0, s23, s33]]
+    held in ``p`` at the indices ``k11`` .. ``k33`` (M_sym or its inverse)."""
+    c, s = math.cos(psi), math.sin(psi)
+    ab_x = c * a_x + s * a_y
+    ab_y = -s * a_x + c * a_y
+    fb_x = p[k11] * ab_x
+    fb_y = p[k22] * ab_y + p[k23] * a_n
+    fb_n = p[k23] * ab_y + p[k33] * a_n
+    return (c * fb_x - s * fb_y, s * fb_x + c * fb_y, fb_n)
+
+
+@_compiled
+def inertia_times_of(p: np.ndarray, psi: float, a_x: float, a_y: float, a_n: float) -> Vec3:
+    """:meth:`ShipModel.inertia_times` for :attr:`ShipModel.parameters` ``p``."""
+    return _turned_symmetric(p, _M11, _M22, _M23, _M33, psi, a_x, a_y, a_n)
+
+
+@_compiled
 def acceleration_of(p: np.ndarray, psi: float, xd: float, yd: float, r: float, force_x: float,
                     force_y: float, force_n: float, current_north: float, current_east: float,
                     with_current: bool) -> Vec3:
     """:meth:`ShipModel.acceleration` for :attr:`ShipModel.parameters` ``p``."""
     nx, ny, nn = nominal_forces_of(p, psi, xd, yd, r, current_north, current_east,
                                    with_current)
-    c, s = math.cos(psi), math.sin(psi)
-    gx, gy, gn = force_x - nx, force_y - ny, force_n - nn
     # M(eta)^-1 = J M_sym^-1 J^T.
-    bx = c * gx + s * gy
-    by = -s * gx + c * gy
-    ab_x = p[_INV_M11] * bx
-    ab_y = p[_INV_22] * by + p[_INV_23] * gn
-    ab_n = p[_INV_23] * by + p[_INV_33] * gn
-    return (c * ab_x - s * ab_y, s * ab_x + c * ab_y, ab_n)
+    return _turned_symmetric(p, _INV_M11, _INV_22, _INV_23, _INV_33, psi, force_x - nx,
+                             force_y - ny, force_n - nn)

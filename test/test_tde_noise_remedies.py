@@ -58,7 +58,8 @@ def test_the_state_filter_sees_a_parabola_exactly():
         eta = tuple(0.5 * a * t * t for a in acceleration)
         eta_dot = tuple(a * t for a in acceleration)
         law.step(k * 1_000_000, eta, eta_dot, reference)
-    for estimated, exact in zip(law._filtered_acceleration, acceleration, strict=True):
+    filtered_acceleration = [axis[2] for axis in law.pose_estimate]
+    for estimated, exact in zip(filtered_acceleration, acceleration, strict=True):
         assert estimated == pytest.approx(exact, rel=1e-6)
 
 

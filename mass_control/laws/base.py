@@ -1,38 +1,51 @@
-"""What the three laws share: sample timing, the sliding surface, gains and logged signals.
+"""What the three laws share: sample timing, the compiled sample, and the logged signals.
 
 A law is stepped once per measurement with the measurement's own stamp [ns]; the interval
 dt_k is the real time since the previous sample (never an assumed period). The first sample
 has no predecessor: the law treats it as preceded by samples at spacing ``L`` on a
 constant-velocity history (the rest state when the ship starts at rest, as the paper does).
+The equations of a sample are in :mod:`mass_control.laws.sample`.
 """
 
 from __future__ import annotations
 
-from abc import ABC, abstractmethod
+import numpy as np
 
-from mass_control.laws.gains import AdaptiveGains, FixedGains
 from mass_control.laws.parameters import LawParameters
-from mass_control.laws.super_twisting import SuperTwistingSurface
+from mass_control.laws.sample import (
+    K1,
+    K2,
+    MEMORY,
+    S,
+    law_sample,
+    parameters_of,
+    reset_memory,
+)
 from mass_control.reference.trajectory import ReferenceSample
 from mass_sim.kinematics import Vec3
 from mass_sim.model import ShipModel
 from mass_sim.timing import NANOSECONDS
 
 
-class ControlLaw(ABC):
+class ControlLaw:
     """A sampled trajectory-tracking law producing the earth-frame command U_c [N, N, N m].
 
     After each :meth:`step`, ``sliding_surface``, ``gains`` and ``tde_estimate`` hold the
     signals the paper plots (Figs. 3-5).
     """
 
-    def __init__(self, params: LawParameters, model: ShipModel,
-                 gains: FixedGains | AdaptiveGains) -> None:
+    def __init__(self, params: LawParameters, model: ShipModel) -> None:
         self.params = params
         self.model = model
-        self.surface = SuperTwistingSurface(params.lam)
-        self.gain_schedule = gains
+        self._parameters = parameters_of(params)
+        self._memory = np.zeros(MEMORY)
         self._previous_stamp_ns: int | None = None
+        # Load the compiled sample now (once a process, from numba's cache) on scratch
+        # memory, so that no sample of a realtime controller pays it.
+        zero = (0.0, 0.0, 0.0)
+        law_sample(self._parameters, np.zeros(MEMORY), model.parameters, True, params.L, zero,
+                   zero, zero, zero, zero)
+        self.reset()
 
     @property
     def name(self) -> str:
@@ -41,20 +54,18 @@ class ControlLaw(ABC):
 
     def reset(self) -> None:
         """Forget all history: the next sample is treated as the first one."""
-        self.surface.reset()
-        self.gain_schedule.reset()
+        reset_memory(self._parameters, self._memory)
         self._previous_stamp_ns = None
-        self._reset_history()
 
     @property
     def sliding_surface(self) -> Vec3:
         """s of the last sample, per axis [m/s, m/s, rad/s]."""
-        return self.surface.s
+        return self._vector(S)
 
     @property
     def gains(self) -> tuple[Vec3, Vec3]:
         """(k1, k2) used at the last sample."""
-        return self.gain_schedule.k1, self.gain_schedule.k2
+        return self._vector(K1), self._vector(K2)
 
     @property
     def tde_estimate(self) -> Vec3 | None:
@@ -67,35 +78,24 @@ class ControlLaw(ABC):
 
         ``eta`` carries the unwrapped yaw. Raises ValueError if the stamp does not advance.
         """
-        first = self._previous_stamp_ns is None
-        if first:
+        previous = self._previous_stamp_ns
+        if previous is None:
             dt_s = self.params.L
-            self._start_history(eta, eta_dot)
+        elif stamp_ns <= previous:
+            raise ValueError(
+                f"{self.name}: sample stamp {stamp_ns} ns does not advance past "
+                f"{previous} ns")
         else:
-            if stamp_ns <= self._previous_stamp_ns:
-                raise ValueError(
-                    f"{self.name}: sample stamp {stamp_ns} ns does not advance past "
-                    f"{self._previous_stamp_ns} ns"
-                )
-            dt_s = (stamp_ns - self._previous_stamp_ns) / NANOSECONDS
-            self.gain_schedule.advance(dt_s, self.surface.s)
+            dt_s = (stamp_ns - previous) / NANOSECONDS
         self._previous_stamp_ns = stamp_ns
-        k1, k2 = self.gain_schedule.k1, self.gain_schedule.k2
-        v = self.surface.virtual_acceleration(dt_s, eta, eta_dot, reference, k1, k2)
-        return self._command(dt_s, eta, eta_dot, v)
+        eta_d, eta_d_dot, eta_d_ddot = reference
+        return law_sample(self._parameters, self._memory, self.model.parameters,
+                          previous is None, dt_s, eta, eta_dot, eta_d, eta_d_dot, eta_d_ddot)
 
-    def set_applied_command(self, u_applied: Vec3) -> None:  # noqa: B027 (optional hook)
+    def set_applied_command(self, u_applied: Vec3) -> None:
         """Tell the law the earth-frame command really applied after the last :meth:`step`
         (e.g. saturated). Laws without memory of their command ignore it."""
 
-    @abstractmethod
-    def _start_history(self, eta: Vec3, eta_dot: Vec3) -> None:
-        """Set up whatever history the law needs before its first sample."""
-
-    @abstractmethod
-    def _reset_history(self) -> None:
-        """Drop that history."""
-
-    @abstractmethod
-    def _command(self, dt_s: float, eta: Vec3, eta_dot: Vec3, v: Vec3) -> Vec3:
-        """U_c from the bracket v of Eq. 10."""
+    def _vector(self, at: int) -> Vec3:
+        """Three doubles of the law's state from index ``at``."""
+        return tuple(self._memory[at:at + 3].tolist())

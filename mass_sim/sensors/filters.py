@@ -19,7 +19,31 @@ from __future__ import annotations
 
 import math
 
+import numba
+
 from mass_sim.validation import finite_float
+
+
+def low_pass_step(a: float, b: float, previous: float, x: float) -> float:
+    """One sample of :class:`LowPassFilter`: y_k = a y_{k-1} + (1 - a) x_k, ``b`` = 1 - a."""
+    return a * previous + b * x
+
+
+def alpha_beta_gamma_step(alpha: float, beta: float, gamma: float, h: float, x: float,
+                          v: float, a: float, z: float) -> tuple[float, float, float]:
+    """One position ``z`` into :class:`AlphaBetaGammaFilter`'s state (x, v, a) at interval
+    ``h`` [s]: the constant-acceleration prediction corrected by the residual."""
+    x_p = x + h * v + 0.5 * h * h * a  # constant-acceleration prediction
+    v_p = v + h * a
+    residual = z - x_p
+    return (x_p + alpha * residual,
+            v_p + beta / h * residual,
+            a + 2.0 * gamma / (h * h) * residual)
+
+
+# The same sources compiled, for the laws' compiled sample (mass_control/laws/sample.py).
+low_pass_step_of = numba.njit(cache=True, nogil=True)(low_pass_step)
+alpha_beta_gamma_step_of = numba.njit(cache=True, nogil=True)(alpha_beta_gamma_step)
 
 
 class LowPassFilter:
@@ -38,7 +62,7 @@ class LowPassFilter:
 
     def update(self, x: float) -> float:
         """Filter one sample: y_k = a y_{k-1} + (1 - a) x_k."""
-        self.value = x if self.value is None else self._a * self.value + self._b * x
+        self.value = x if self.value is None else low_pass_step(self._a, self._b, self.value, x)
         return self.value
 
     def reset(self) -> None:
@@ -72,12 +96,6 @@ class AlphaBetaGammaFilter:
         if self.state is None:
             self.reset(z)
             return self.state
-        h = self.dt_s
-        x, v, a = self.state
-        x_p = x + h * v + 0.5 * h * h * a  # constant-acceleration prediction
-        v_p = v + h * a
-        residual = z - x_p
-        self.state = (x_p + self.alpha * residual,
-                      v_p + self.beta / h * residual,
-                      a + 2.0 * self.gamma / (h * h) * residual)
+        self.state = alpha_beta_gamma_step(self.alpha, self.beta, self.gamma, self.dt_s,
+                                           *self.state, z)
         return self.state
