@@ -8,7 +8,8 @@ rate-limited axis, and the command ramps from there.
 
 :class:`LimitedLaw` puts a law behind the limits: when a limit acts, the law is told the
 applied command J(psi) tau_limited, so that the TDE's U_{k-1} (Eq. 12) is what the ship got,
-not what the law asked for (docs/reliability.md).
+not what the law asked for (docs/reliability.md). The law's sample, J^T, the limits and
+that report are one compiled call (:func:`limited_sample`).
 """
 
 from __future__ import annotations
@@ -17,10 +18,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+import numba
+import numpy as np
+
 from mass_control.laws import ControlLaw
+from mass_control.laws.sample import applied_into, law_sample
 from mass_control.reference.trajectory import ReferenceSample
-from mass_sim.kinematics import Vec3
-from mass_sim.measurement import body_wrench_from_command, command_from_body_wrench
+from mass_sim.kinematics import Vec3, body_from_earth, earth_from_body
 from mass_sim.timing import NANOSECONDS
 from mass_sim.validation import finite_vector, require_keys
 
@@ -60,26 +64,31 @@ class CommandLimiter:
     def __init__(self, limits: CommandLimits) -> None:
         self.limits = limits
         self.saturated_samples = 0  # samples where any axis was clipped
-        self._last: Vec3 = ZERO
+        #: max_abs, max_rate and whether any rate is limited, as :func:`limit_of` takes them.
+        self.bounds = np.array([*limits.max_abs, *limits.max_rate, float(any(limits.max_rate))])
+        self.last = np.zeros(3)  # the last applied wrench [N, N, N m]
         self._last_stamp_ns: int | None = None
 
     def reset(self) -> None:
         """After a fault: the next command ramps (if rate limited) from zero."""
-        self._last, self._last_stamp_ns = ZERO, None
+        self.last[:] = 0.0
+        self._last_stamp_ns = None
+
+    def interval_to(self, stamp_ns: int) -> float:
+        """The time [s] since the last applied wrench (0 at the first), now ``stamp_ns``."""
+        last, self._last_stamp_ns = self._last_stamp_ns, stamp_ns
+        return 0.0 if last is None else (stamp_ns - last) / NANOSECONDS
+
+    def count(self, changed: bool) -> None:
+        """Count a sample whose wrench a limit changed."""
+        self.saturated_samples += changed
 
     def apply(self, stamp_ns: int, tau: Vec3) -> Vec3:
         """The wrench that may be applied at ``stamp_ns`` [ns] instead of ``tau``."""
-        limited = tuple(max(-m, min(m, value)) for value, m in zip(tau, self.limits.max_abs))
-        if any(self.limits.max_rate):
-            dt_s = 0.0 if self._last_stamp_ns is None else (
-                (stamp_ns - self._last_stamp_ns) / NANOSECONDS)
-            limited = tuple(
-                value if rate == 0.0 else max(last - rate * dt_s, min(last + rate * dt_s, value))
-                for value, last, rate in zip(limited, self._last, self.limits.max_rate))
-        if limited != tuple(tau):
-            self.saturated_samples += 1
-        self._last, self._last_stamp_ns = limited, stamp_ns
-        return limited
+        x, y, n, changed = limit_of(self.bounds, self.last, self.interval_to(stamp_ns),
+                                    tau[0], tau[1], tau[2])
+        self.count(changed)
+        return (x, y, n)
 
 
 class LimitedLaw:
@@ -88,6 +97,11 @@ class LimitedLaw:
     def __init__(self, law: ControlLaw, limits: CommandLimits) -> None:
         self.law = law
         self.limiter = CommandLimiter(limits)
+        # Load the compiled sample now (once a process), so that no realtime sample pays it.
+        zero = (0.0, 0.0, 0.0)
+        limited_sample(law.sample_parameters, np.zeros_like(law.sample_state),
+                       law.model.parameters, True, law.params.L, zero, zero, zero, zero, zero,
+                       self.limiter.bounds, np.zeros(3), 0.0)
 
     def reset(self) -> None:
         """Forget the law's history and the limiter's last output (start-up, fault)."""
@@ -96,8 +110,56 @@ class LimitedLaw:
 
     def step(self, stamp_ns: int, eta: Vec3, eta_dot: Vec3, reference: ReferenceSample) -> Vec3:
         """The applied body wrench for the measurement at ``stamp_ns`` (see ControlLaw.step)."""
-        tau = body_wrench_from_command(eta[2], self.law.step(stamp_ns, eta, eta_dot, reference))
-        applied = self.limiter.apply(stamp_ns, tau)
-        if applied != tau:
-            self.law.set_applied_command(command_from_body_wrench(eta[2], applied))
-        return applied
+        law, limiter = self.law, self.limiter
+        first, dt_s = law.interval_to(stamp_ns)
+        eta_d, eta_d_dot, eta_d_ddot = reference
+        x, y, n, changed = limited_sample(
+            law.sample_parameters, law.sample_state, law.model.parameters, first, dt_s, eta,
+            eta_dot, eta_d, eta_d_dot, eta_d_ddot, limiter.bounds, limiter.last,
+            limiter.interval_to(stamp_ns))
+        limiter.count(changed)
+        return (x, y, n)
+
+
+_body_from_earth = numba.njit(cache=True, nogil=True)(body_from_earth)  # the same sources
+_earth_from_body = numba.njit(cache=True, nogil=True)(earth_from_body)
+
+
+@numba.njit(cache=True, nogil=True)
+def limit_of(bounds: np.ndarray, last: np.ndarray, dt_s: float, x: float, y: float,
+             n: float) -> tuple[float, float, float, bool]:
+    """:meth:`CommandLimiter.apply` on its ``bounds`` and ``last`` wrench (updated), ``dt_s``
+    [s] since it: the limited (X, Y, N) and whether a limit changed it. Each bound is Python's
+    max(-m, min(m, value)) to the letter, so a NaN gives +m, as it did."""
+    wrench = (x, y, n)
+    changed = False
+    for i in range(3):
+        value, m = wrench[i], bounds[i]
+        value = value if value < m else m  # min(m, value)
+        value = value if value > -m else -m  # max(-m, value)
+        rate = bounds[3 + i]
+        if bounds[6] != 0.0 and rate != 0.0:
+            high = last[i] + rate * dt_s
+            value = value if value < high else high
+            low = last[i] - rate * dt_s
+            value = value if value > low else low
+        changed = changed or value != wrench[i]
+        last[i] = value
+    return last[0], last[1], last[2], changed
+
+
+@numba.njit(cache=True, nogil=True)
+def limited_sample(p: np.ndarray, memory: np.ndarray, model: np.ndarray, first: bool,
+                   dt_s: float, eta: Vec3, eta_dot: Vec3, eta_d: Vec3, eta_d_dot: Vec3,
+                   eta_d_ddot: Vec3, bounds: np.ndarray, last: np.ndarray,
+                   limiter_dt_s: float) -> tuple[float, float, float, bool]:
+    """:meth:`LimitedLaw.step` in one call: the law's U_c (:func:`law_sample`), tau = J^T U_c,
+    the limits (:func:`limit_of`) and, where they acted, the applied J tau told to the law;
+    the applied (X, Y, N) [N, N, N m, body FRD] and whether a limit acted."""
+    u = law_sample(p, memory, model, first, dt_s, eta, eta_dot, eta_d, eta_d_dot, eta_d_ddot)
+    tau = _body_from_earth(eta[2], u)
+    x, y, n, changed = limit_of(bounds, last, limiter_dt_s, tau[0], tau[1], tau[2])
+    if changed:
+        u_x, u_y, u_n = _earth_from_body(eta[2], (x, y, n))
+        applied_into(p, memory, u_x, u_y, u_n)
+    return x, y, n, changed

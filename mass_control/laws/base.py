@@ -37,13 +37,14 @@ class ControlLaw:
     def __init__(self, params: LawParameters, model: ShipModel) -> None:
         self.params = params
         self.model = model
-        self._parameters = parameters_of(params)
-        self._memory = np.zeros(MEMORY)
+        #: The law's parameters and its state, as :func:`law_sample` takes them.
+        self.sample_parameters = parameters_of(params)
+        self.sample_state = np.zeros(MEMORY)
         self._previous_stamp_ns: int | None = None
         # Load the compiled sample now (once a process, from numba's cache) on scratch
         # memory, so that no sample of a realtime controller pays it.
         zero = (0.0, 0.0, 0.0)
-        law_sample(self._parameters, np.zeros(MEMORY), model.parameters, True, params.L, zero,
+        law_sample(self.sample_parameters, np.zeros(MEMORY), model.parameters, True, params.L, zero,
                    zero, zero, zero, zero)
         self.reset()
 
@@ -54,7 +55,7 @@ class ControlLaw:
 
     def reset(self) -> None:
         """Forget all history: the next sample is treated as the first one."""
-        reset_memory(self._parameters, self._memory)
+        reset_memory(self.sample_parameters, self.sample_state)
         self._previous_stamp_ns = None
 
     @property
@@ -78,19 +79,24 @@ class ControlLaw:
 
         ``eta`` carries the unwrapped yaw. Raises ValueError if the stamp does not advance.
         """
+        first, dt_s = self.interval_to(stamp_ns)
+        eta_d, eta_d_dot, eta_d_ddot = reference
+        return law_sample(self.sample_parameters, self.sample_state, self.model.parameters,
+                          first, dt_s, eta, eta_dot, eta_d, eta_d_dot, eta_d_ddot)
+
+    def interval_to(self, stamp_ns: int) -> tuple[bool, float]:
+        """Take a sample at ``stamp_ns``: (whether it is the first since a reset, dt_k [s], L
+        for the first). Raises ValueError if the stamp does not advance."""
         previous = self._previous_stamp_ns
         if previous is None:
-            dt_s = self.params.L
-        elif stamp_ns <= previous:
+            self._previous_stamp_ns = stamp_ns
+            return True, self.params.L
+        if stamp_ns <= previous:
             raise ValueError(
                 f"{self.name}: sample stamp {stamp_ns} ns does not advance past "
                 f"{previous} ns")
-        else:
-            dt_s = (stamp_ns - previous) / NANOSECONDS
         self._previous_stamp_ns = stamp_ns
-        eta_d, eta_d_dot, eta_d_ddot = reference
-        return law_sample(self._parameters, self._memory, self.model.parameters,
-                          previous is None, dt_s, eta, eta_dot, eta_d, eta_d_dot, eta_d_ddot)
+        return False, (stamp_ns - previous) / NANOSECONDS
 
     def set_applied_command(self, u_applied: Vec3) -> None:
         """Tell the law the earth-frame command really applied after the last :meth:`step`
@@ -98,4 +104,4 @@ class ControlLaw:
 
     def _vector(self, at: int) -> Vec3:
         """Three doubles of the law's state from index ``at``."""
-        return tuple(self._memory[at:at + 3].tolist())
+        return tuple(self.sample_state[at:at + 3].tolist())

@@ -174,6 +174,15 @@ def law_sample(p: np.ndarray, memory: np.ndarray, model: np.ndarray, first: bool
 
 
 @numba.njit(cache=True, nogil=True)
+def applied_into(p: np.ndarray, memory: np.ndarray, u_x: float, u_y: float,
+                 u_n: float) -> None:
+    """Tell the law the earth-frame command really applied after its last sample: a TDE
+    law's U_{k-1} (Eq. 12); CST keeps no command."""
+    if p[_TDE] != 0.0:
+        memory[U_1], memory[U_1 + 1], memory[U_1 + 2] = u_x, u_y, u_n
+
+
+@numba.njit(cache=True, nogil=True)
 def _filtered(p: np.ndarray, memory: np.ndarray, i: int, z: float,
               z_dot: float) -> tuple[float, float]:
     """(velocity, acceleration) of axis ``i`` from the alpha-beta-gamma filter on the pose

@@ -31,7 +31,7 @@ that limits the command reports the applied one with
 from __future__ import annotations
 
 from mass_control.laws.base import ControlLaw
-from mass_control.laws.sample import ESTIMATE, MBAR, POSE, U_1
+from mass_control.laws.sample import ESTIMATE, MBAR, POSE, applied_into
 from mass_sim.kinematics import Vec3
 
 
@@ -58,7 +58,7 @@ class TimeDelayEstimationLaw(ControlLaw):
 
     def set_applied_command(self, u_applied: Vec3) -> None:
         """Replace the stored U_{k-1} by what was really applied (e.g. after saturation)."""
-        self._memory[U_1:U_1 + 3] = u_applied
+        applied_into(self.sample_parameters, self.sample_state, *u_applied)
 
     def perturbation(self, eta: Vec3, eta_dot: Vec3, eta_ddot: Vec3, u_applied: Vec3) -> Vec3:
         """The true P of Eq. 4, U - Mbar eta_ddot - N (Mbar of the last sample), from the real
