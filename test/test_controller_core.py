@@ -8,7 +8,7 @@ import pytest
 
 from mass_control.controller.core import ControllerCore
 from mass_control.controller.guard import FAULT, OK, WAITING, OdometryGuard
-from mass_control.controller.heading import HeadingContinuity
+from mass_control.controller.heading import HeadingContinuity, continued_noisy_pose
 from mass_control.controller.limits import DEFAULT_LIMITS, CommandLimiter, CommandLimits, LimitedLaw
 from mass_control.reference.horizon import ReferenceHorizon, horizon_points
 from mass_control.scenario import load_scenario
@@ -289,7 +289,7 @@ def test_a_report_of_the_sent_wrench_or_none_changes_nothing(paper):
 
 
 def test_the_offline_loops_compiled_reading_is_the_cores_reading_of_the_message_bit_for_bit():
-    """HeadingContinuity.measure_noisy (one compiled call, the offline loop) against
+    """continued_noisy_pose on HeadingContinuity.held_yaws (the offline loop's reading) against
     measure on the OdometrySample the sensor model publishes (the controller core), over
     3000 samples with heading noise wild enough to cross +-pi, desired yaws running over
     several turns and restarts of the law: the same eta, eta_dot and psi_d to the bit, and
@@ -306,7 +306,9 @@ def test_the_offline_loops_compiled_reading_is_the_cores_reading_of_the_message_
         noise = tuple(rng.normal(0.0, [0.5, 0.5, 1.5, 0.05, 0.05, 0.01]).tolist())
         desired = 0.01 * k + float(rng.normal(0.0, 0.5))
         expected = core.measure(OdometrySample(*noisy_fields(state, noise)), desired)
-        assert offline.measure_noisy(state, np.asarray([noise]), 0, desired) == expected
+        x, y, psi, x_dot, y_dot, r, psi_d = continued_noisy_pose(
+            state, np.asarray([noise]), 0, desired, *offline.held_yaws())
+        assert ((x, y, psi), (x_dot, y_dot, r), psi_d) == expected
         eta, _, psi_d = expected
         if started:
             assert abs(eta[2] - psi_d) <= math.pi

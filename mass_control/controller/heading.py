@@ -68,17 +68,12 @@ class HeadingContinuity:
         eta, eta_dot = measurement_from_odometry(sample, self.anchor(psi_d))
         return eta, eta_dot, psi_d
 
-    def measure_noisy(self, state: tuple[float, ...], noise_rows: np.ndarray, row: int,
-                      desired_yaw: float) -> tuple[Vec3, Vec3, float]:
-        """:meth:`measure` of the odometry a sensor model makes from the true ``state`` and
-        the noise ``noise_rows[row]`` (:meth:`SensorModel.inputs`), without building the
-        sample: the same bits in one compiled call (:meth:`desired`, :meth:`anchor` and
-        :func:`noisy_pose`)."""
+    def held_yaws(self) -> tuple[float, bool, float, bool]:
+        """(previous desired yaw, whether one is held, previous measured yaw, whether one is
+        held) [rad], as :func:`continued_noisy_pose` takes them."""
         measured, desired = self._measured, self._desired
-        x, y, psi, x_dot, y_dot, r, psi_d = continued_noisy_pose(
-            state, noise_rows, row, desired_yaw, 0.0 if desired is None else desired,
-            desired is not None, 0.0 if measured is None else measured, measured is not None)
-        return (x, y, psi), (x_dot, y_dot, r), psi_d
+        return (0.0 if desired is None else desired, desired is not None,
+                0.0 if measured is None else measured, measured is not None)
 
     def commit(self, measured_yaw: float, desired_yaw: float) -> None:
         """Remember the yaws of a sample that was used."""
@@ -90,10 +85,12 @@ def continued_noisy_pose(state: State, noise_rows: np.ndarray, row: int, desired
                           previous_desired: float, has_desired: bool,
                           previous_measured: float,
                           has_measured: bool) -> tuple[float, ...]:
-    """:meth:`HeadingContinuity.measure_noisy` on its yaws (each with whether it is held),
-    the noise being ``noise_rows[row]``: (x, y, psi, x_dot, y_dot, psi_dot, psi_d), flat, so
-    that the interpreter unpacks one tuple (building the nested ones cost the offline loop
-    about 2.5 us a sample); the batch core calls it per column."""
+    """:meth:`HeadingContinuity.measure` of the odometry a sensor model makes from the true
+    ``state`` and the noise ``noise_rows[row]`` (:meth:`SensorModel.inputs`), on the held
+    yaws (:meth:`HeadingContinuity.held_yaws`), without building the sample: the same bits
+    (:meth:`desired`, :meth:`anchor` and :func:`noisy_pose`), flat (x, y, psi, x_dot,
+    y_dot, psi_dot, psi_d). The offline loop calls it with the law's sample in one call,
+    the batch core per column."""
     psi_d = unwrap_yaw_of(previous_desired, desired_yaw) if has_desired else desired_yaw
     anchor = previous_measured if has_measured else psi_d
     n = noise_rows[row]

@@ -16,18 +16,29 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from mass_control.analysis.divergence import DivergenceLimits
 from mass_control.analysis.run_outcome import RunOutcome
 from mass_control.analysis.series import RunSeries
-from mass_control.controller.heading import HeadingContinuity, initial_turn
-from mass_control.controller.limits import DEFAULT_LIMITS, CommandLimits, LimitedLaw
+from mass_control.controller.heading import (
+    HeadingContinuity,
+    continued_noisy_pose,
+    initial_turn,
+)
+from mass_control.controller.limits import (
+    DEFAULT_LIMITS,
+    CommandLimits,
+    LimitedLaw,
+    limited_sample,
+)
 from mass_control.laws import ControlLaw
 from mass_control.laws.tde import TimeDelayEstimationLaw
 from mass_control.offline.sampling import SampleSchedule
 from mass_control.reference.trajectory import Trajectory
 from mass_sim.integrator import State
+from mass_sim.kinematics import Vec3
 from mass_sim.measurement import command_from_body_wrench, odometry_from_state
 from mass_sim.plant import Plant
 from mass_sim.sensors.model import SensorModel
@@ -112,23 +123,51 @@ def _step_on_odometry(limited: LimitedLaw, heading: HeadingContinuity, sensor: S
                       tau: tuple[float, ...]) -> tuple[float, ...]:
     """The body wrench on the odometry ``sensor`` publishes at ``step``, as the controller
     core computes it (the yaw continued by :class:`HeadingContinuity`); a noisy sample is
-    made and read in one compiled call (:meth:`HeadingContinuity.measure_noisy`, the same
-    bits as the message's round trip); a lost sample keeps the held ``tau``."""
+    made and read and the limited law stepped on it in one compiled call
+    (:func:`_noisy_limited_sample`, the same bits as the message's round trip and
+    :meth:`LimitedLaw.step`); a lost sample keeps the held ``tau``."""
     inputs = sensor.inputs(step, state)
     if inputs is None:
         return tau
     measured, row = inputs
     if row is None:
         eta, eta_dot, psi_d = heading.measure(odometry_from_state(measured), reference[0][2])
-    else:
-        eta, eta_dot, psi_d = heading.measure_noisy(measured, sensor.noise_rows, row,
-                                                    reference[0][2])
-    position_d = reference[0]
-    if psi_d != position_d[2]:  # the desired yaw continued by whole turns
-        reference = ((position_d[0], position_d[1], psi_d), *reference[1:])
-    tau = limited.step(stamp_ns, eta, eta_dot, reference)
-    heading.commit(eta[2], psi_d)
-    return tau
+        position_d = reference[0]
+        if psi_d != position_d[2]:  # the desired yaw continued by whole turns
+            reference = ((position_d[0], position_d[1], psi_d), *reference[1:])
+        tau = limited.step(stamp_ns, eta, eta_dot, reference)
+        heading.commit(eta[2], psi_d)
+        return tau
+    law, limiter = limited.law, limited.limiter
+    first, dt_s = law.interval_to(stamp_ns)
+    x, y, n, changed, psi, psi_d = _noisy_limited_sample(
+        measured, sensor.noise_rows, row, *heading.held_yaws(), law.sample_parameters,
+        law.sample_state, law.model.parameters, first, dt_s, *reference, limiter.bounds,
+        limiter.last, limiter.interval_to(stamp_ns))
+    limiter.count(changed)
+    heading.commit(psi, psi_d)
+    return (x, y, n)
+
+
+@numba.njit(cache=True, nogil=True)
+def _noisy_limited_sample(state: State, noise_rows: np.ndarray, row: int,
+                          previous_desired: float, has_desired: bool,
+                          previous_measured: float, has_measured: bool, p: np.ndarray,
+                          memory: np.ndarray, model: np.ndarray, first: bool, dt_s: float,
+                          eta_d: Vec3, eta_d_dot: Vec3, eta_d_ddot: Vec3, bounds: np.ndarray,
+                          last: np.ndarray,
+                          limiter_dt_s: float) -> tuple[float, float, float, bool, float, float]:
+    """:func:`continued_noisy_pose` and, on its reading with the desired yaw continued,
+    :func:`limited_sample`: the applied (X, Y, N) [N, N, N m], whether a limit acted, and
+    the measured and desired yaws to commit [rad]. One call, because each of numba's
+    dispatches costs the loop 1.5-3 us in place."""
+    x, y, psi, x_dot, y_dot, r, psi_d = continued_noisy_pose(
+        state, noise_rows, row, eta_d[2], previous_desired, has_desired, previous_measured,
+        has_measured)
+    tau_x, tau_y, tau_n, changed = limited_sample(
+        p, memory, model, first, dt_s, (x, y, psi), (x_dot, y_dot, r), (eta_d[0], eta_d[1], psi_d),
+        eta_d_dot, eta_d_ddot, bounds, last, limiter_dt_s)
+    return tau_x, tau_y, tau_n, changed, psi, psi_d
 
 
 _VECTOR_FIELDS = ("eta", "eta_dot", "eta_d", "eta_d_dot", "u_earth", "sliding_surface", "k1",
