@@ -1,6 +1,6 @@
 """What the sea and the sensors add per step to the offline closed loop, per component.
 
-    python -m bench.sea_loop_cost [--steps 5000] [--repeats 5] [--law ast_tde]
+    python -m bench.sea_loop_cost [--steps 4096] [--repeats 20] [--law ast_tde]
 
 ``simulate_law`` of the ``paper`` scenario (logging, divergence checks, everything), calm
 with perfect sensors, then sea state 4 with one more part switched on per row: the current
@@ -13,7 +13,8 @@ per step, the minimum over the repeats, the rows run in turn in every repeat (so
 the same load from other work); the building of the plant (tables, heading grid) is outside
 the timing. The excess over calm is set against the 10 us budget of issue 10, as the
 difference of the minima and as the median of the differences paired within a repeat (the
-less sensitive to a slow stretch of the machine).
+less sensitive to a slow stretch of the machine). Many short runs (4096 steps, one block of
+the sensor model's noise) gave steadier minima on this machine than a few long ones.
 """
 
 from __future__ import annotations
@@ -72,8 +73,8 @@ def _cpu_us_per_step(scenario: Scenario, law: str, steps: int) -> float:
 def main() -> None:
     """Print the table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=5_000)
-    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--steps", type=int, default=4_096)
+    parser.add_argument("--repeats", type=int, default=20)
     parser.add_argument("--law", default="ast_tde")
     args = parser.parse_args()
     scenarios = [(row[0], _scenario(*row[1:])) for row in ROWS]

@@ -71,8 +71,8 @@ def measurement_from_odometry(sample: OdometrySample,
 _compiled = numba.njit(cache=True, nogil=True)
 _quaternion_to_yaw = _compiled(quaternion_to_yaw)  # the same source, compiled
 unwrap_yaw_of = _compiled(unwrap_yaw)  # the same source, compiled (the heading kernel calls it)
-_earth_from_body = _compiled(earth_from_body)
-_body_from_earth = _compiled(body_from_earth)
+earth_from_body_of = _compiled(earth_from_body)
+body_from_earth_of = _compiled(body_from_earth)
 _yaw_to_quaternion = _compiled(yaw_to_quaternion)
 
 
@@ -84,7 +84,7 @@ def pose_of_fields(x: float, y: float, qx: float, qy: float, qz: float, qw: floa
     as the quaternion gives it (``previous_yaw`` unused)."""
     yaw = _quaternion_to_yaw((qx, qy, qz, qw))
     psi = unwrap_yaw_of(previous_yaw, yaw) if unwrap else yaw
-    return (x, y, psi), _earth_from_body(psi, (u, v, r))
+    return (x, y, psi), earth_from_body_of(psi, (u, v, r))
 
 
 @_compiled
@@ -94,7 +94,7 @@ def noisy_fields(state: State, noise: tuple[float, ...]) -> tuple[float, ...]:
     [m/s], yaw rate [rad/s]) added: the body velocities are the true earth velocities turned
     by the MEASURED heading (docs/sensors.md)."""
     psi = state[2] + noise[2]
-    u, v, r = _body_from_earth(psi, (state[3], state[4], state[5]))
+    u, v, r = body_from_earth_of(psi, (state[3], state[4], state[5]))
     qx, qy, qz, qw = _yaw_to_quaternion(psi)
     return (state[0] + noise[0], state[1] + noise[1], qx, qy, qz, qw, u + noise[3],
             v + noise[4], r + noise[5])

@@ -17,9 +17,7 @@ from campaign_harness import run_campaign
 from row_equality import assert_rows_equal
 
 from mass_control.batch.closed_loop import run_batch, unsupported_reason
-from mass_control.batch.laws import BatchLaw
-from mass_control.batch.limits import BatchLimitedLaw
-from mass_control.batch.model import BatchShipModel, body_velocities
+from mass_control.batch.controller import BatchController
 from mass_control.batch.plant import BatchPlant
 from mass_control.campaign.design import Case
 from mass_control.campaign.engine import BatchEngine, ScalarEngine
@@ -65,22 +63,6 @@ def random_state(rng):
     """(6, N): positions, yaws over several turns, velocities."""
     return np.vstack((rng.normal(0.0, 20.0, (2, N)), rng.uniform(-15.0, 15.0, (1, N)),
                       rng.normal(0.0, 2.0, (2, N)), rng.normal(0.0, 0.5, (1, N))))
-
-
-def test_model_forces_and_inertia_equal_the_scalar_model():
-    rng = np.random.default_rng(1)
-    vessels, forms, _ = random_plants(rng)
-    state, a = random_state(rng), rng.normal(0.0, 3.0, (3, N))
-    model = BatchShipModel(vessels, forms)
-    c, s = np.cos(state[2]), np.sin(state[2])
-    u, v = body_velocities(c, s, state[3], state[4])
-    forces = model.nominal_forces(c, s, state[3], state[4], state[5], u, v)
-    inertia = model.inertia_times(c, s, tuple(a))
-    for j in range(N):
-        ship = ShipModel(vessels[j], forms[j])
-        column = col(state, j)
-        assert_close([f[j] for f in forces], ship.nominal_forces(column[2], column[3:]))
-        assert_close([f[j] for f in inertia], ship.inertia_times(column[2], col(a, j)))
 
 
 def _batch_and_scalar_plants(rng):
@@ -155,42 +137,45 @@ def random_parameters(rng, law):
     return parameters
 
 
-@pytest.mark.parametrize("law", LAW_NAMES)
-def test_each_law_behind_its_limits_equals_the_scalar_law_sample_by_sample(law):
-    rng = np.random.default_rng(3 + LAW_NAMES.index(law))
+def test_each_column_of_the_batch_controller_is_its_scalar_limited_law_bit_for_bit():
+    """N columns of the three laws with random gains, every option, both Coriolis forms,
+    tight and rate limits, each taking its own random subset of the samples (its own first
+    sample and intervals): every applied wrench, U_c and the whole state of each law and
+    limiter equal the scalar LimitedLaw's stepped on that column's samples, to the bit."""
+    rng = np.random.default_rng(3)
+    laws = [LAW_NAMES[j % 3] for j in range(N)]
     forms = [str(form) for form in rng.choice(CORIOLIS_FORMS, N)]
-    parameters = [random_parameters(rng, law) for _ in range(N)]
+    parameters = [random_parameters(rng, law) for law in laws]
     # Tight limits on some columns, rate limits on others: both act on some samples.
     limits = [CommandLimits(tuple(rng.uniform(5.0, 400.0, 3)),
                             tuple(rng.uniform(0.0, 2e4, 3) * (rng.random(3) < 0.5)))
               for _ in range(N)]
-    batch = BatchLimitedLaw(BatchLaw([law_entry(law).parameters.from_mapping(p)
-                                      for p in parameters], BatchShipModel([BASE] * N, forms)),
-                            limits)
-    scalar = [LimitedLaw(make_law(law, p, ShipModel(BASE, form)), lim)
-              for p, form, lim in zip(parameters, forms, limits)]
+    models = [ShipModel(BASE, form) for form in forms]
+    batch = BatchController([law_entry(law).parameters.from_mapping(p)
+                             for law, p in zip(laws, parameters, strict=True)], models, limits)
+    scalar = [LimitedLaw(make_law(law, p, model), lim)
+              for law, p, model, lim in zip(laws, parameters, models, limits, strict=True)]
     stamp_ns = 0
-    changed = 0
-    for _ in range(8):
+    for _ in range(40):
         state = random_state(rng) * 0.2
         eta, eta_dot = state[:3], state[3:]
         reference = tuple(rng.normal(0.0, 1.0, (3, N)) for _ in range(3))
-        tau, u_earth = batch.step(stamp_ns, np.cos(eta[2]), np.sin(eta[2]), eta, eta_dot,
-                                  reference)
-        for j, limited in enumerate(scalar):
+        active = rng.random(N) < 0.7
+        tau, u_earth = batch.step(stamp_ns, eta, eta_dot, reference, active)
+        for j in np.flatnonzero(active):
+            limited = scalar[j]
             expected = limited.step(stamp_ns, col(eta, j), col(eta_dot, j),
                                     tuple(col(r, j) for r in reference))
-            assert_close(tau[:, j], expected)
-            assert_close(u_earth[:, j], command_from_body_wrench(float(eta[2, j]), expected))
-            law_j = limited.law
-            assert_close(batch.law.s[:, j], law_j.sliding_surface)
-            assert_close(batch.law.gains.k1[:, j], law_j.gains[0])
-            assert_close(batch.law.gains.k2[:, j], law_j.gains[1])
-            if law != "cst":
-                assert_close(batch.law.estimate[:, j], law_j.tde_estimate)
-            changed += limited.limiter.saturated_samples
+            assert tuple(tau[:, j].tolist()) == expected
+            assert tuple(u_earth[:, j].tolist()) == command_from_body_wrench(
+                float(eta[2, j]), expected)
+        for j, limited in enumerate(scalar):
+            assert np.array_equal(batch.states[j], limited.law.sample_state)
+            assert np.array_equal(batch.last[j], limited.limiter.last)
         stamp_ns += int(rng.choice([1, 2, 5])) * 1_000_000
-    assert changed > 0  # the limits acted
+    assert sum(limited.limiter.saturated_samples for limited in scalar) > 0  # limits acted
+    assert any(limited.law.gains[0] != limited.law.params.k1_initial for limited in scalar
+               if limited.law.name == "ast_tde")  # the gains adapted
 
 
 def mixed_cases():

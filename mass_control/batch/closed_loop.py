@@ -25,9 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mass_control.batch.controller import BatchController
-from mass_control.batch.laws import Reference, keep
-from mass_control.batch.limits import earth_from_body
+from mass_control.batch.controller import BatchController, Reference, keep
 from mass_control.batch.metrics import BatchMetrics
 from mass_control.batch.plant import BatchPlant
 from mass_control.batch.sea import BatchSea
@@ -114,6 +112,12 @@ def _parameters(scenarios: Sequence[Scenario], laws: Sequence[str]) -> list[LawP
     return [p for p in params if p is not None]
 
 
+def earth_from_body(c: np.ndarray, s: np.ndarray, body: np.ndarray) -> np.ndarray:
+    """J(psi) @ body for (3, N) columns of the yaw's cos ``c`` and sin ``s``
+    (``mass_sim.kinematics.earth_from_body``)."""
+    return np.stack((c * body[0] - s * body[1], s * body[0] + c * body[1], body[2]))
+
+
 def _sum(disturbance: np.ndarray | None, load: np.ndarray | None) -> np.ndarray | None:
     """U_d of a sample (3, N): the disturbance plus the step's load, as the scalar row."""
     if disturbance is None or load is None:
@@ -136,8 +140,7 @@ def _law_on_odometry(controller: BatchController, sensors: BatchSensors, stamp_n
         eta_dot = np.where(sensors.perfect, state[3:], eta_dot)
         psi_d = np.where(sensors.perfect, eta_d[2], psi_d)
     eta_d[2] = psi_d
-    c, s = np.cos(eta[2]), np.sin(eta[2])
-    tau = controller.step(stamp_ns, c, s, eta, eta_dot, (eta_d, *reference[1:]), received)[0]
+    tau = controller.step(stamp_ns, eta, eta_dot, (eta_d, *reference[1:]), received)[0]
     return keep(received, tau, held)
 
 
@@ -152,12 +155,11 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
     if any(scenario.plant.dt_s != dt_s for scenario in scenarios) or len(laws) != n:
         raise ConfigurationError("the scenarios of a batch must share dt_s, one law each")
     params = _parameters(scenarios, laws)
-    coriolis = [sc.plant.coriolis for sc in scenarios]
     scalar_plants = [sc.plant.build_plant() for sc in scenarios]  # true model, disturbance, sea
     plant = BatchPlant([p.model for p in scalar_plants], [p.disturbance for p in scalar_plants])
     sea = BatchSea.of(scalar_plants)
     sensors = BatchSensors.of(scenarios, dt_s)
-    controller = BatchController(params, [sc.plant.vessel for sc in scenarios], coriolis,
+    controller = BatchController(params, [sc.plant.nominal_model() for sc in scenarios],
                                  [sc.command_limits for sc in scenarios])
     references = _References(scenarios)
     error_limit, speed_limit, command_limit = _column_limits(scenarios)
@@ -190,7 +192,7 @@ def run_batch(scenarios: Sequence[Scenario], laws: str | Sequence[str], duration
                 eta_dot = state[3:]
                 c, s = np.cos(eta[2]), np.sin(eta[2])
                 if sensors is None:
-                    tau, u = controller.step(stamp_ns, c, s, eta, eta_dot, reference)
+                    tau, u = controller.step(stamp_ns, eta, eta_dot, reference)
                 else:
                     tau = _law_on_odometry(controller, sensors, stamp_ns, step, state, eta,
                                            reference, tau)

@@ -24,7 +24,8 @@ import numpy as np
 from mass_control.laws import ControlLaw
 from mass_control.laws.sample import applied_into, law_sample
 from mass_control.reference.trajectory import ReferenceSample
-from mass_sim.kinematics import Vec3, body_from_earth, earth_from_body
+from mass_sim.kinematics import Vec3
+from mass_sim.measurement import body_from_earth_of, earth_from_body_of
 from mass_sim.timing import NANOSECONDS
 from mass_sim.validation import finite_vector, require_keys
 
@@ -121,10 +122,6 @@ class LimitedLaw:
         return (x, y, n)
 
 
-_body_from_earth = numba.njit(cache=True, nogil=True)(body_from_earth)  # the same sources
-_earth_from_body = numba.njit(cache=True, nogil=True)(earth_from_body)
-
-
 @numba.njit(cache=True, nogil=True)
 def limit_of(bounds: np.ndarray, last: np.ndarray, dt_s: float, x: float, y: float,
              n: float) -> tuple[float, float, float, bool]:
@@ -157,9 +154,9 @@ def limited_sample(p: np.ndarray, memory: np.ndarray, model: np.ndarray, first: 
     the limits (:func:`limit_of`) and, where they acted, the applied J tau told to the law;
     the applied (X, Y, N) [N, N, N m, body FRD] and whether a limit acted."""
     u = law_sample(p, memory, model, first, dt_s, eta, eta_dot, eta_d, eta_d_dot, eta_d_ddot)
-    tau = _body_from_earth(eta[2], u)
+    tau = body_from_earth_of(eta[2], u)
     x, y, n, changed = limit_of(bounds, last, limiter_dt_s, tau[0], tau[1], tau[2])
     if changed:
-        u_x, u_y, u_n = _earth_from_body(eta[2], (x, y, n))
+        u_x, u_y, u_n = earth_from_body_of(eta[2], (x, y, n))
         applied_into(p, memory, u_x, u_y, u_n)
     return x, y, n, changed
