@@ -8,7 +8,8 @@
 #   make reproduce  regenerate docs/reproduction.md
 #   make bench      closed-loop step benchmarks: the calm loop, what the sea and the sensors
 #                   add per component, the hull loads and the sensor model per call
-#   make clean      remove .build/ (keeps the venv); make distclean removes .venv/ too
+#   make clean      remove .build/ and numba's kernel caches (keeps the venv); make distclean
+#                   removes .venv/ too
 
 SHELL := bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -85,6 +86,7 @@ bench: setup
 
 clean:
 	rm -rf $(BUILD_DIR)
+	find $(ROOT)/mass_control $(ROOT)/mass_sim \( -name '*.nbi' -o -name '*.nbc' \) -delete
 
 distclean: clean
 	rm -rf $(VENV)

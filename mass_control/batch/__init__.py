@@ -4,11 +4,10 @@ Each module is the column form of one scalar concept, so that every scenario of 
 follows the scalar offline loop (:mod:`mass_control.offline`) to the last bit where numpy's
 arithmetic is IEEE's. ``plant`` (RK4 and Eq. 29), ``current`` (the current of each
 scenario's own field), ``hull_loads`` (each scenario's step load), ``sea`` (both, held over
-each step) and ``sensors`` (the odometry through each scenario's sensor model) run the
-scalar code's own compiled kernels in a compiled loop over the columns; ``model`` (Eq. 2-3
-as the laws use it), ``laws`` (the three laws), ``limits`` (saturation and rate limits),
-``controller`` (each column's law behind its limits, columns grouped by law) and
-``metrics`` (the run's metrics accumulated sample by sample) are numpy columns transcribed
-operation by operation; ``closed_loop`` is the loop (:func:`run_batch`). Arrays hold one
+each step), ``sensors`` (the odometry through each scenario's sensor model) and
+``controller`` (each column's law behind its limits) run the scalar code's own compiled
+kernels in a compiled loop over the columns; ``metrics`` (the run's metrics accumulated
+sample by sample) are numpy columns transcribed operation by operation; ``closed_loop`` is
+the loop (:func:`run_batch`). Arrays hold one
 scenario per column: a 3-vector of N scenarios is (3, N), a state (6, N). Pure: no ROS.
 """

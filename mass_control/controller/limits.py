@@ -65,8 +65,8 @@ class CommandLimiter:
     def __init__(self, limits: CommandLimits) -> None:
         self.limits = limits
         self.saturated_samples = 0  # samples where any axis was clipped
-        #: max_abs, max_rate and whether any rate is limited, as :func:`limit_of` takes them.
-        self.bounds = np.array([*limits.max_abs, *limits.max_rate, float(any(limits.max_rate))])
+        #: max_abs and max_rate, as :func:`limit_of` takes them.
+        self.bounds = np.array([*limits.max_abs, *limits.max_rate])
         self.last = np.zeros(3)  # the last applied wrench [N, N, N m]
         self._last_stamp_ns: int | None = None
 
@@ -112,14 +112,19 @@ class LimitedLaw:
     def step(self, stamp_ns: int, eta: Vec3, eta_dot: Vec3, reference: ReferenceSample) -> Vec3:
         """The applied body wrench for the measurement at ``stamp_ns`` (see ControlLaw.step)."""
         law, limiter = self.law, self.limiter
-        first, dt_s = law.interval_to(stamp_ns)
+        first, dt_s, limiter_dt_s = self.clock(stamp_ns)
         eta_d, eta_d_dot, eta_d_ddot = reference
         x, y, n, changed = limited_sample(
             law.sample_parameters, law.sample_state, law.model.parameters, first, dt_s, eta,
-            eta_dot, eta_d, eta_d_dot, eta_d_ddot, limiter.bounds, limiter.last,
-            limiter.interval_to(stamp_ns))
+            eta_dot, eta_d, eta_d_dot, eta_d_ddot, limiter.bounds, limiter.last, limiter_dt_s)
         limiter.count(changed)
         return (x, y, n)
+
+    def clock(self, stamp_ns: int) -> tuple[bool, float, float]:
+        """Take a sample at ``stamp_ns``: (whether it is the law's first since a reset, its
+        dt_k [s], the limiter's interval [s]), as :func:`limited_sample` takes them."""
+        first, dt_s = self.law.interval_to(stamp_ns)
+        return first, dt_s, self.limiter.interval_to(stamp_ns)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -135,7 +140,7 @@ def limit_of(bounds: np.ndarray, last: np.ndarray, dt_s: float, x: float, y: flo
         value = value if value < m else m  # min(m, value)
         value = value if value > -m else -m  # max(-m, value)
         rate = bounds[3 + i]
-        if bounds[6] != 0.0 and rate != 0.0:
+        if rate != 0.0:
             high = last[i] + rate * dt_s
             value = value if value < high else high
             low = last[i] - rate * dt_s

@@ -86,7 +86,7 @@ def parameters_of(params: LawParameters) -> np.ndarray:
         p[_MBAR:_MBAR + 3] = params.Mbar
         if params.tde_filter_hz > 0.0:
             low_pass = LowPassFilter(params.tde_filter_hz, params.L)
-            p[_LOW_PASS:_LOW_PASS + 3] = 1.0, low_pass._a, low_pass._b
+            p[_LOW_PASS:_LOW_PASS + 3] = 1.0, low_pass.a, low_pass.b
         if params.state_filter_hz > 0.0:
             pose = AlphaBetaGammaFilter(params.state_filter_hz, params.L)
             p[_STATE_FILTER:_STATE_FILTER + 5] = 1.0, pose.alpha, pose.beta, pose.gamma, params.L

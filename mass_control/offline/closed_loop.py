@@ -139,11 +139,11 @@ def _step_on_odometry(limited: LimitedLaw, heading: HeadingContinuity, sensor: S
         heading.commit(eta[2], psi_d)
         return tau
     law, limiter = limited.law, limited.limiter
-    first, dt_s = law.interval_to(stamp_ns)
+    first, dt_s, limiter_dt_s = limited.clock(stamp_ns)
     x, y, n, changed, psi, psi_d = _noisy_limited_sample(
         measured, sensor.noise_rows, row, *heading.held_yaws(), law.sample_parameters,
         law.sample_state, law.model.parameters, first, dt_s, *reference, limiter.bounds,
-        limiter.last, limiter.interval_to(stamp_ns))
+        limiter.last, limiter_dt_s)
     limiter.count(changed)
     heading.commit(psi, psi_d)
     return (x, y, n)

@@ -56,13 +56,13 @@ class LowPassFilter:
         finite_float(cutoff_hz, "cutoff_hz", strictly_positive=True)
         finite_float(dt_s, "dt_s", strictly_positive=True)
         omega_h = 2.0 * math.pi * cutoff_hz * dt_s
-        self._a = math.exp(-omega_h)  # e^{-omega_c h}
-        self._b = -math.expm1(-omega_h)  # 1 - a, accurate for small omega_c h
+        self.a = math.exp(-omega_h)  # e^{-omega_c h}
+        self.b = -math.expm1(-omega_h)  # 1 - a, accurate for small omega_c h
         self.value: float | None = None
 
     def update(self, x: float) -> float:
         """Filter one sample: y_k = a y_{k-1} + (1 - a) x_k."""
-        self.value = x if self.value is None else low_pass_step(self._a, self._b, self.value, x)
+        self.value = x if self.value is None else low_pass_step(self.a, self.b, self.value, x)
         return self.value
 
     def reset(self) -> None:
