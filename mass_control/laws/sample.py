@@ -22,8 +22,8 @@ the gains fixed (CST, ST-TDE) or adapted before the bracket from the previous sa
 The first sample (and the first after a reset) is preceded by a constant-velocity history at
 spacing L in steady state (U_{-1} = N_{-1}, P~_0 = 0). A law's parameters are one array
 (:func:`parameters_of`) and its state another (:data:`MEMORY`), so that a sample is one
-compiled call: the interpreter's tuples and method calls cost the offline loop 13-14 us a
-sample, the call about 1.5 (docs/decisions.md, "A law's sample is compiled").
+compiled call: in the interpreter AST-TDE's sample with its reference cost 10-11 us, compiled
+2.2 (`python -m bench.closed_loop_step`; docs/decisions.md, "A law's sample is compiled").
 """
 
 from __future__ import annotations
