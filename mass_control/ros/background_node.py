@@ -9,19 +9,26 @@ from __future__ import annotations
 import threading
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import (
+    ExternalShutdownException,
+    MultiThreadedExecutor,
+    SingleThreadedExecutor,
+)
+from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.signals import SignalHandlerOptions
 
 
 class BackgroundNode:
-    """``self.node`` on ``domain_id``; no signal handlers (the owning program keeps its own)."""
+    """``self.node`` on ``domain_id``; no signal handlers (the owning program keeps its own).
+    With ``threads`` > 1 the callbacks of a reentrant group may run at the same time."""
 
-    def __init__(self, name: str, domain_id: int) -> None:
+    def __init__(self, name: str, domain_id: int, threads: int = 1) -> None:
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id,
                    signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node(name, context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context) if threads == 1 else \
+            MultiThreadedExecutor(num_threads=threads, context=self.context)
         self.executor.add_node(self.node)
         self._thread = threading.Thread(target=self._spin, daemon=True)
 
@@ -35,6 +42,10 @@ class BackgroundNode:
                 self.executor.spin_once(timeout_sec=0.05)
         except ExternalShutdownException:
             pass  # close() shut the context down while the executor waited
+        except rclpy_implementation.RCLError:
+            if self.context.ok():
+                raise
+            # close() shut the context down after the loop's check, before the wait set
 
     def close(self) -> None:
         """Shut the context down and join the thread."""
