@@ -28,12 +28,30 @@ def domain_id():
     return unique_domain_id()
 
 
+@pytest.hookimpl(wrapper=True, tryfirst=True)
+def pytest_runtest_makereport(item, call):
+    """Keep each phase's report on the item, for fixtures that act on a failure."""
+    report = yield
+    setattr(item, f"report_{report.when}", report)
+    return report
+
+
+LOG_TAIL_LINES = 40
+
+
 @pytest.fixture
-def nodes(colcon_install, domain_id, tmp_path):
-    """Start installed executables on this test's domain; all are stopped afterwards."""
+def nodes(request, colcon_install, domain_id, tmp_path):
+    """Start installed executables on this test's domain; all are stopped afterwards. When
+    the test failed, the end of each node's log is printed (shown with the failure, so that
+    a CI log says what the nodes said)."""
     processes = NodeProcesses(colcon_install, domain_id, tmp_path)
     yield processes
     processes.stop_all()
+    report = getattr(request.node, "report_call", None)
+    if report is not None and report.failed:
+        for label in processes.procs:
+            tail = processes.log(label).splitlines()[-LOG_TAIL_LINES:]
+            print(f"--- {label}.log (last {LOG_TAIL_LINES} lines) ---", *tail, sep="\n")
 
 
 @pytest.fixture(scope="session")

@@ -67,7 +67,25 @@ def colcon_build(root: Path) -> Path:
                           timeout=240, stdin=subprocess.DEVNULL, check=False)
     if proc.returncode != 0:
         raise RuntimeError(f"colcon build failed: {cmd}\n{output(proc)}")
+    warm_up(install)
     return install
+
+
+# Runs that call every compiled kernel the nodes call, with the nodes' argument types: the
+# plant (calm and at sea, with a sensor model) and each law behind its limits.
+WARM_UP_RUNS = (("--duration", "0.1", "--sea-state", "4", "--sensors", "gnss"),
+                ("--duration", "0.1"))
+
+
+def warm_up(install: Path) -> None:
+    """Compile the install's kernels into its numba cache once, as the first run after a
+    build does (about 20 s here, docs/nodes.md): a node test then starts as every later
+    start does, whichever test comes first."""
+    for args in WARM_UP_RUNS:
+        proc = run_installed(install, "simulate", "--law", "all", *args, "--json",
+                             timeout=300)
+        if proc.returncode != 0:
+            raise RuntimeError(f"warm-up run of simulate {args} failed:\n{output(proc)}")
 
 
 def installed_env(install: Path, domain_id: int | None = None) -> dict[str, str]:
