@@ -43,7 +43,10 @@ from mass_control.bridge.protocol import (
 from mass_control.bridge.signing import Key, Signer
 from mass_control.bridge.udp_link import UdpLink
 from mass_control.messages.convert import ns_from_time, odometry_sample, wrench_vector
+from mass_control.offline.closed_loop import run_closed_loop
+from mass_control.offline.sampling import SampleSchedule
 from mass_control.reference.trajectory import CircleTrajectory
+from mass_control.scenario import load_scenario
 from mass_sim.measurement import measurement_from_odometry
 
 KEEP_ALL = QoSProfile(depth=20000, reliability=ReliabilityPolicy.RELIABLE)
@@ -411,10 +414,37 @@ def _kept_real_time(run):
         run["vessel"]["late_steps"] < 0.1 * run["vessel"]["steps"]
 
 
+def _lag_s(run):
+    """How long [s] after the trajectory's start the vessel's first STATE came."""
+    return ns_from_time(run["odometry"][0].header.stamp) / 1e9 - run["start_time"]
+
+
 def _rms(run):
-    """RMS x, y [m] and yaw [rad] errors over 20-35 s, past the transient."""
-    return np.sqrt(np.mean(tracking_errors(run["odometry"], run["start_time"], 20.0) ** 2,
-                           axis=0))
+    """RMS x, y [m] and yaw [rad] errors from 20 s after the vessel's first STATE to its
+    end (35 s), past the transient."""
+    return np.sqrt(np.mean(tracking_errors(run["odometry"], run["start_time"],
+                                           _lag_s(run) + 20.0) ** 2, axis=0))
+
+
+def _offline_rms(lag_s):
+    """:func:`_rms` of the offline core's run of this loop: the paper scenario, AST-TDE on
+    50 Hz odometry, the vessel starting ``lag_s`` after the trajectory.
+
+    The lag sets the errors after the transient: offline, yaw RMS over the vessel's
+    20-35 s is 0.199 rad at a lag of 1.6 s and 0.075 rad at 6.3 s (x 0.080 and 0.096 m),
+    and the vessel starts once the nodes are up, seconds apart from run to run on a loaded
+    machine. So each run is compared with its own offline twin, not with the other run."""
+    scenario = load_scenario("paper")
+    run = run_closed_loop(scenario.plant.build_plant(), scenario.make_law("ast_tde"),
+                          scenario.trajectory.starting_at(-lag_s),
+                          scenario.plant.initial_state, duration_s=ATTACK_DURATION_S,
+                          dt_s=scenario.plant.dt_s, limits=scenario.limits,
+                          command_limits=scenario.command_limits,
+                          schedule=SampleSchedule(period_steps=round(
+                              1.0 / (STATE_RATE_HZ * scenario.plant.dt_s))))
+    error = run.series.tracking_error()[run.series.t_s >= 20.0]
+    error[:, 2] = np.remainder(error[:, 2] + math.pi, 2 * math.pi) - math.pi
+    return np.sqrt(np.mean(error ** 2, axis=0))
 
 
 def test_a_man_in_the_middle_can_neither_command_nor_deceive_and_is_counted(
@@ -450,20 +480,26 @@ def test_a_man_in_the_middle_can_neither_command_nor_deceive_and_is_counted(
     applied = {tuple(tau) for tau in attacked["log"]["tau_body"].tolist() if any(tau)}
     assert applied <= controller_wrenches
     assert len(applied) > 0.6 * len(attacked["log"]["t_s"])
-    # The loop tracks as without the attacker: RMS errors over 12-25 s.
-    plain_rms, attacked_rms = _rms(baseline), _rms(attacked)
+    # The loop tracks as without the attacker: each run as its offline twin (the same lag),
+    # RMS errors over the vessel's last 15 s.
     for name, run in (("plain", baseline), ("attacked", attacked)):
-        print(f"attacker test, {name}: RMS e x, y, psi over 20-35 s {_rms(run).round(3)}, "
-              f"late steps {run['vessel']['late_steps']}, wrenches / odometry "
-              f"{len(run['wrenches'])} / {len(run['odometry'])}")
+        run["rms"], run["offline_rms"] = _rms(run), _offline_rms(_lag_s(run))
+        print(f"attacker test, {name}: vessel {_lag_s(run):.2f} s after the trajectory, RMS "
+              f"e x, y, psi over its 20-35 s {run['rms'].round(3)} (offline "
+              f"{run['offline_rms'].round(3)}), late steps {run['vessel']['late_steps']}, "
+              f"wrenches / odometry {len(run['wrenches'])} / {len(run['odometry'])}")
     print(f"attacker test: sent to the bridge {to_bridge}, to the vessel {to_vessel}")
     # The data path is the genuine one (above); what is left to differ is real time. Compared
     # when both runs kept it (controller and vessel not starved by other processes:
     # docs/vessel-bridge.md, the attacker test); else the spread is the machine's, not the
     # attack's, and the comparison is reported, not asserted.
     if all(_kept_real_time(run) for run in (baseline, attacked)):
-        assert (np.abs(attacked_rms - plain_rms) <= 0.25 * plain_rms + [0.05, 0.05, 0.03]).all(), \
-            (attacked_rms, plain_rms)
+        for run in (baseline, attacked):
+            assert (np.abs(run["rms"] - run["offline_rms"])
+                    <= 0.15 * run["offline_rms"] + 0.02).all(), \
+                (run["rms"], run["offline_rms"])
     else:
-        warnings.warn(f"attacker test: a run did not keep real time; RMS plain {plain_rms}, "
-                      f"attacked {attacked_rms} not compared", stacklevel=1)
+        warnings.warn("attacker test: a run did not keep real time; RMS plain "
+                      f"{baseline['rms']} (offline {baseline['offline_rms']}), attacked "
+                      f"{attacked['rms']} (offline {attacked['offline_rms']}) not compared",
+                      stacklevel=1)
