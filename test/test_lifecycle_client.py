@@ -100,22 +100,16 @@ def test_a_lost_state_answer_is_asked_again(link):
     assert RETRY_S <= time.monotonic() - started < RETRY_S + 5.0
 
 
-def test_a_transition_whose_answer_was_lost_is_not_asked_again(link):
-    """Carried out, answer lost: the state says it is done; no second request."""
+@pytest.mark.parametrize("carried_out, requests_sent", [(True, 1), (False, 2)])
+def test_a_lost_transition_is_sent_again_only_if_not_carried_out(link, carried_out,
+                                                                 requests_sent):
+    """Carried out with its answer lost: the state says it is done, no second request. Not
+    carried out (the request lost): the state says so; sent again, done once."""
     node, server = link
-    target = server(lose={"change_state": 1}, carry_out_lost=True)
+    target = server(lose={"change_state": 1}, carry_out_lost=carried_out)
     assert change_state(node, "target", "configure", timeout_s=20, spin=False)
     assert target.state == "inactive"
-    assert target.requests == {"get_state": 1, "change_state": 1}
-
-
-def test_a_lost_transition_request_is_sent_again(link):
-    """Not carried out (the request lost): the state says so; sent again, done once."""
-    node, server = link
-    target = server(lose={"change_state": 1}, carry_out_lost=False)
-    assert change_state(node, "target", "configure", timeout_s=20, spin=False)
-    assert target.state == "inactive"
-    assert target.requests == {"get_state": 1, "change_state": 2}
+    assert target.requests == {"get_state": 1, "change_state": requests_sent}
 
 
 def test_answers_that_come_are_taken_at_once(link):

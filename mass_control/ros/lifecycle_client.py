@@ -33,7 +33,9 @@ PRIMARY_STATES = {"configure": ("unconfigured", "inactive"),
                   "cleanup": ("inactive", "unconfigured")}
 TRANSITION_STATES = ("configuring", "cleaningup", "activating", "deactivating",
                      "shuttingdown", "errorprocessing")
-RETRY_S = 2.0  # no answer for this long [s]: ask again (answers under load took <= 2.5 s)
+# No answer for this long [s]: ask again. Under load a node still starting answered in up to
+# 2.5 s; asking again then only costs one more answer.
+RETRY_S = 2.0
 
 
 def _wait_any(node: Node, futures: list[Future], until: float, spin: bool) -> bool:
