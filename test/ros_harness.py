@@ -27,6 +27,9 @@ from mass_sim.measurement import command_from_body_wrench, measurement_from_odom
 
 REPO = Path(__file__).resolve().parents[1]
 PKG = "mass_control"
+#: The bags the real rosbag2 wrote (its own test data): ../shared from the repo root, read
+#: only (shared/README.md).
+ROSBAG2_BAGS = REPO.parent / "shared" / "data" / "rosbag2"
 VENV_BIN = Path(sys.executable).parent  # not resolved: the venv's bin/, where colcon is
 COLCON = VENV_BIN / "colcon"
 _domains = itertools.count()

@@ -6,6 +6,7 @@ import shutil
 import pytest
 import yaml
 from bag_damage import flipped, layout, mcap_file, sil_messages, write_bag
+from ros_harness import ROSBAG2_BAGS
 
 from mass_control.bag import mcap_scan
 from mass_control.bag.reader import BagError, BagReader
@@ -97,8 +98,7 @@ def test_a_bare_damaged_file_gets_the_recovery_hint(small_bag, tmp_path):
 
 
 def test_verify_accepts_what_rosbag2_wrote():
-    for path in ("/work/shared/data/rosbag2/talker.mcap",
-                 "/work/shared/data/rosbag2/cdr_test/cdr_test_0.mcap"):
+    for path in (ROSBAG2_BAGS / "talker.mcap", ROSBAG2_BAGS / "cdr_test" / "cdr_test_0.mcap"):
         mcap_scan.verify(path)
 
 

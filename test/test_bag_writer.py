@@ -22,7 +22,7 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from nav_msgs.msg import Odometry
 from rclpy.serialization import serialize_message
-from ros_harness import REPO, child_env
+from ros_harness import REPO, ROSBAG2_BAGS, child_env
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 from rosgraph_msgs.msg import Clock
@@ -33,7 +33,6 @@ from mass_control.bag.recover import recover
 from mass_control.bag.writer import BagWriter, qos_profile
 from mass_control.messages.convert import ns_from_time, time_from_ns
 
-ROSBAG2_DATA = Path("/work/shared/data/rosbag2")
 START_NS = 1_700_000_000_000_000_000
 COUNT = 40  # messages per topic
 
@@ -251,7 +250,7 @@ def test_metadata_yaml_agrees_with_the_file(bags):
         assert profile["durability"] == "volatile"
         assert profile["deadline"] == {"sec": 9223372036, "nsec": 854775807}
     # Every key rosbag2 itself wrote (version 7 sample) is there, nested keys too.
-    reference = yaml.safe_load((ROSBAG2_DATA / "cdr_test" / "metadata.yaml").read_text())
+    reference = yaml.safe_load((ROSBAG2_BAGS / "cdr_test" / "metadata.yaml").read_text())
     reference = reference["rosbag2_bagfile_information"]
     assert set(reference) <= set(info)
     assert set(reference["topics_with_message_count"][0]["topic_metadata"]) <= \
@@ -358,7 +357,7 @@ def test_recover_reads_what_rosbag2_wrote(tmp_path):
     """A truncated copy of a bag the real rosbag2 wrote (schemas and QoS as it writes them)."""
     directory = tmp_path / "cdr_test"
     directory.mkdir()
-    original = (ROSBAG2_DATA / "cdr_test" / "cdr_test_0.mcap").read_bytes()
+    original = (ROSBAG2_BAGS / "cdr_test" / "cdr_test_0.mcap").read_bytes()
     (directory / "cdr_test_0.mcap").write_bytes(original[:-150])  # summary gone
     report = recover(directory)
     assert report.messages == 7

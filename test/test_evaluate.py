@@ -21,6 +21,7 @@ import pytest
 from mcap.writer import Writer as McapWriter
 from mcap_ros2.writer import Writer as McapRos2Writer
 from rclpy.serialization import serialize_message
+from ros_harness import ROSBAG2_BAGS
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 from test_msgs.msg import BasicTypes
@@ -38,7 +39,6 @@ from mass_control.simulate import simulate_law
 from mass_sim.measurement import body_wrench_from_command, odometry_from_state
 
 REPO = Path(__file__).resolve().parents[1]
-SHARED_BAGS = Path(__file__).resolve().parents[2] / "shared" / "data" / "rosbag2"
 TS = get_typestore(Stores.ROS2_JAZZY)
 T = TS.types
 DURATION_S = 5.0
@@ -457,7 +457,7 @@ def test_bag_without_odom_and_wrench_lists_both(tmp_path, capsys):
 
 
 def test_reads_every_message_of_the_rosbag2_talker_mcap():
-    messages = list(read_messages(SHARED_BAGS / "talker.mcap"))
+    messages = list(read_messages(ROSBAG2_BAGS / "talker.mcap"))
     by_topic: dict[str, list] = {}
     for message in messages:
         by_topic.setdefault(message.topic, []).append(message)
@@ -472,7 +472,7 @@ def test_reads_every_message_of_the_rosbag2_talker_mcap():
 
 
 def test_reads_every_message_of_the_rosbag2_cdr_test_bag():
-    with BagReader(SHARED_BAGS / "cdr_test") as bag:
+    with BagReader(ROSBAG2_BAGS / "cdr_test") as bag:
         assert bag.unknown_types == {}
         counts = {name: summary.count for name, summary in bag.topics.items()}
         messages = list(bag.messages())
@@ -488,7 +488,7 @@ def test_reads_every_message_of_the_rosbag2_cdr_test_bag():
 
 
 def test_topics_are_matched_with_or_without_the_leading_slash():
-    with BagReader(SHARED_BAGS / "talker.mcap") as bag:
+    with BagReader(ROSBAG2_BAGS / "talker.mcap") as bag:
         assert bag.find_topic("topic").name == "/topic"
         assert bag.find_topic("/topic").name == "/topic"
         assert len(list(bag.messages(["topic"]))) == 10
@@ -498,7 +498,7 @@ def test_topics_are_matched_with_or_without_the_leading_slash():
 def test_directory_without_metadata_reads_its_mcap_with_a_recovery_note(tmp_path):
     copy = tmp_path / "cdr_test"
     copy.mkdir()
-    shutil.copy(SHARED_BAGS / "cdr_test" / "cdr_test_0.mcap", copy)
+    shutil.copy(ROSBAG2_BAGS / "cdr_test" / "cdr_test_0.mcap", copy)
     with BagReader(copy) as bag:
         assert len(list(bag.messages())) == 7
         assert any("metadata.yaml" in note and "mass_control.bag.recover" in note

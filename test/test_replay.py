@@ -8,7 +8,6 @@ replay waits until each of its publishers has matched a subscriber
 Received messages must equal the recorded bytes decoded by rclpy, in number and content.
 """
 
-import os
 import signal
 import subprocess
 import sys
@@ -20,7 +19,7 @@ from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import Log
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
-from ros_harness import REPO, TopicRecorder, child_env
+from ros_harness import REPO, ROSBAG2_BAGS, TopicRecorder, child_env
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
@@ -28,9 +27,8 @@ from mass_control.bag.writer import BagWriter, qos_profile
 from mass_control.messages.classes import message_class
 from mass_control.nodes.replay import RawBagReader, plan_topics
 
-DATA = Path(os.environ.get("MASS_SHARED_DATA", "/work/shared/data")) / "rosbag2"
-TALKER = DATA / "talker.mcap"
-CDR_TEST = DATA / "cdr_test"
+TALKER = ROSBAG2_BAGS / "talker.mcap"
+CDR_TEST = ROSBAG2_BAGS / "cdr_test"
 RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 
 

@@ -25,12 +25,19 @@ from pathlib import Path
 
 import pytest
 from bag_damage import mcap_file, sil_messages, write_bag
-from ros_harness import REPO, child_env, executable, installed_env, unique_domain_id
+from ros_harness import (
+    REPO,
+    ROSBAG2_BAGS,
+    child_env,
+    executable,
+    installed_env,
+    unique_domain_id,
+)
 
 from mass_control.bag.reader import read_messages
 from mass_control.ros.background_node import BackgroundNode
 
-TALKER = REPO.parent / "shared" / "data" / "rosbag2" / "talker.mcap"
+TALKER = ROSBAG2_BAGS / "talker.mcap"
 FORBIDDEN = ("Traceback", "KeyboardInterrupt", "context is invalid", "Failed to publish")
 SECOND_SIGNAL_AFTER_S = 0.03
 READY_TIMEOUT_S = 150.0
