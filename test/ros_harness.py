@@ -74,8 +74,8 @@ def colcon_build(root: Path) -> Path:
     return install
 
 
-# Runs that call every compiled kernel the nodes call, with the nodes' argument types: the
-# plant (calm and at sea, with a sensor model) and each law behind its limits.
+# Runs that call the compiled kernels of the plant (calm and at sea, with a sensor model)
+# and of each law behind its limits, with the nodes' argument types (docs/nodes.md).
 WARM_UP_RUNS = (("--duration", "0.1", "--sea-state", "4", "--sensors", "gnss"),
                 ("--duration", "0.1"))
 

@@ -46,17 +46,15 @@ class ForgetfulServer(BackgroundNode):
                                  callback_group=group)
         self.start()
 
-    def _hold_if_lost(self, name: str) -> bool:
+    def _hold_if_lost(self, name: str) -> None:
         """Count the request; if its answer is to be lost, hold it until the next request
-        of the same service (at most 20 s); True if it was held."""
+        of the same service (at most 20 s)."""
         self.requests[name] += 1
         self._next[name].set()
         self._next[name] = threading.Event()
-        if self._lose.get(name, 0) == 0:
-            return False
-        self._lose[name] -= 1
-        self._next[name].wait(timeout=20.0)
-        return True
+        if self._lose.get(name, 0) > 0:
+            self._lose[name] -= 1
+            self._next[name].wait(timeout=20.0)
 
     def _get_state(self, request, response):
         response.current_state.label = self.state

@@ -6,7 +6,7 @@ to send response (timeout): client will not receive response"), and under load a
 that has just started can take longer than that. So a request that is not answered within
 :data:`RETRY_S` is asked again: ``get_state`` as it is; a transition only after
 ``get_state`` has said that the node is still where it started (the first request may
-have been carried out with its answer lost). docs/decisions.md, "A lost service answer".
+have been carried out with its answer lost). docs/decisions.md, "Driving a lifecycle over DDS".
 """
 
 from __future__ import annotations
@@ -110,11 +110,11 @@ def change_state(node: Node, target: str, transition: str, timeout_s: float = 10
                     return True
                 return _state(node, asker, end, spin) == goal  # a repeat refused: where now?
             state = _state(node, asker, end, spin)  # unanswered: lost, or still at work?
+            if state == goal:
+                return True
             if state is None or time.monotonic() > end:
                 raise TimeoutError(f"service {name} did not answer within {timeout_s} s"
                                    + ("" if state is None else f" (state {state!r})"))
-            if state == goal:
-                return True
             if state == start:
                 sent.append(changer.call_async(request))  # the request or its answer lost
             elif state not in TRANSITION_STATES:
